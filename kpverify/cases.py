@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import ParameterError, ParameterTypeError
+from .errors import KpverifyError, ParameterError, ParameterTypeError, renamed
 from .scenario import Scenario
 from .validation import finite_array, finite_float
 
@@ -56,6 +56,11 @@ class OperatorCase:
 
     @classmethod
     def from_dict(cls, d: dict) -> "OperatorCase":
+        for key in ("operator", "t", "u1", "u2"):
+            if key not in d:
+                raise ParameterError(f"case.{key}", "a value (missing field)")
+        if not isinstance(d["operator"], dict):
+            raise ParameterTypeError("case.operator", "an object", d["operator"])
         t = finite_array("case.t", d["t"], min_len=2)
         u1 = finite_array("case.u1", d["u1"], min_len=2)
         u2 = finite_array("case.u2", d["u2"], min_len=2)
@@ -64,10 +69,24 @@ class OperatorCase:
         def st(name, w):
             if w is None:
                 return None
-            a = np.asarray(w, float)
+            a = finite_array(name, w, ndim=None)
             return float(a) if a.ndim == 0 else a
-        c = cls(d["operator"], t, u1, u2, st("w01", d.get("w01")), st("w02", d.get("w02")), tuple(d.get("window", (0, -1))))
-        c.build()
+
+        window = d.get("window", (0, -1))
+        if (not isinstance(window, (list, tuple)) or len(window) != 2
+                or not all(isinstance(i, int) and not isinstance(i, bool) for i in window)):
+            raise ParameterTypeError("case.window", "a pair of integer indices [i1, i2]", window)
+        c = cls(d["operator"], t, u1, u2, st("case.w01", d.get("w01")), st("case.w02", d.get("w02")), tuple(window))
+        op = c.build()
+        for name, w0, u in (("case.w01", c.w01, u1), ("case.w02", c.w02, u2)):
+            try:
+                op.initial_state(float(u[0]), w0)
+            except KpverifyError as exc:
+                param = getattr(exc, "parameter", "") or ""
+                if param in ("w0", "s0", "state0") or param.startswith("state0["):
+                    raise renamed(exc, name + param[len("state0"):] if param.startswith("state0[") else name) \
+                        from None
+                raise
         return c
 
 

@@ -1,4 +1,4 @@
-"""Command line: ``kpverify audit | replay | simulate | figures``.
+"""Command line: ``kpverify audit | replay | simulate | figures | sweep``.
 
 Every bad input ends in one line on stderr and exit status 2, never a traceback.
 
@@ -27,27 +27,62 @@ class _Parser(argparse.ArgumentParser):
 # --------------------------------------------------------------------------- audit
 
 
-def cmd_audit(args) -> int:
-    from .audit import Progress, check_out_dir, profile_settings, run_audit
-
-    if args.workers < 1:
-        raise ParameterError("--workers", "an integer >= 1", args.workers)
-    profile_settings(args.profile)  # bad inputs fail before anything runs
+def _audit_claims(ids, claims_file):
     from .claims import get_claims
 
-    claims = get_claims(args.claims)
-    check_out_dir(args.out)
+    extra = ()
+    if claims_file is not None:
+        from .claims.user_file import load_claims_file
+
+        extra = load_claims_file(claims_file)
+    claims = get_claims(ids, extra=extra)
     if not claims:
         raise ParameterError("--claims", "at least one registered claim (none are registered)")
+    return claims
+
+
+def cmd_audit(args) -> int:
+    from . import __version__
+    from .audit import Progress, check_out_dir, check_workers, load_resume, profile_settings, run_audit
+
+    check_workers(args.workers)
+    resume = None
+    if args.resume is not None:
+        given = [f"--{k.replace('_', '-')}" for k in ("profile", "seed", "claims", "claims_file", "out")
+                 if getattr(args, k) is not None]
+        if given:
+            raise ParameterError("--resume", "no " + "/".join(given) + " beside it (the audit being resumed fixes "
+                                 "its profile, seed, claims and folder)", " ".join(given))
+        resume = load_resume(args.resume, version=__version__)
+        profile, seed, out, claims_file = resume.profile, resume.seed, args.resume, resume.claims_file
+        claims = _audit_claims(resume.keys, claims_file)
+    else:
+        profile = args.profile or "default"
+        seed = 0 if args.seed is None else args.seed
+        out = args.out or "reports"
+        claims_file = args.claims_file
+        profile_settings(profile)  # bad inputs fail before anything runs
+        claims = _audit_claims(args.claims, claims_file)
+    profile_settings(profile)
+    check_out_dir(out, "--resume" if resume is not None else "--out")
+    from .interrupts import catch_interrupts
+
     start = time.perf_counter()
-    outcome = run_audit(claims, profile=args.profile, seed=args.seed, out=args.out, workers=args.workers,
-                        progress=Progress(sys.stderr))
+    try:
+        with catch_interrupts():
+            outcome = run_audit(claims, profile=profile, seed=seed, out=out, workers=args.workers,
+                                scheduler=args.scheduler, executor=args.executor, claims_file=claims_file,
+                                resume=resume, progress=Progress(sys.stderr))
+    except KeyboardInterrupt:
+        print(f"kpverify audit: interrupted; the partial report is in {out}/audit.md (claims not run are marked "
+              f"unfinished); continue with: kpverify audit --resume {out}", file=sys.stderr)
+        return 130
     total = time.perf_counter() - start
     print(outcome.table())
     s = outcome.doc["summary"]
     print(f"\n{len(outcome.entries)} claims: {s['refuted']} refuted, {s['holds']} hold, {s['inconclusive']} inconclusive; "
           f"took {total:.1f} s (claims used {outcome.doc['timing']['claims_cpu_seconds']:.1f} s CPU; profile "
-          f"{args.profile}, seed {args.seed}, {args.workers} worker{'s' if args.workers > 1 else ''})")
+          f"{profile}, seed {seed}, {args.workers} worker{'s' if args.workers > 1 else ''})")
     print(f"report: {outcome.paths['md']}  data: {outcome.paths['json']}")
     errors = [e.result.key for e in outcome.entries if e.error]
     if errors:
@@ -83,7 +118,7 @@ def cmd_simulate(args) -> int:
         check_rrd_path(args.rrd)
     if args.png is not None:
         check_png_path(args.png)
-    outcome = simulate(args.scenario, method=args.method)
+    outcome = simulate(args.scenario, method=args.method, dt=args.dt)
     for line in outcome.lines():
         print(line)
     for path in write_simulation_outputs(outcome, args.scenario, rrd=args.rrd, png=args.png):
@@ -107,6 +142,31 @@ def cmd_figures(args) -> int:
     return 0
 
 
+# --------------------------------------------------------------------------- sweep
+
+
+def cmd_sweep(args) -> int:
+    from .executors import check_scheduler, check_workers, make_executor
+    from .sweep import SweepGrid, SweepProgress, check_out_dir, check_settings, parse_grid_spec, run_sweep, write_sweep
+
+    grid = SweepGrid(parse_grid_spec("--hz", args.hz), parse_grid_spec("--K", args.K), parse_grid_spec("--A", args.A))
+    settings = check_settings(periods=args.periods, max_periods=args.max_periods)
+    check_workers(args.workers)
+    check_scheduler(args.scheduler)
+    out = check_out_dir(args.out)  # bad inputs fail before a cluster starts
+    with make_executor(args.workers, args.scheduler, kind=args.executor) as ex:
+        print(f"kpverify sweep: {grid.size} point{'s' if grid.size != 1 else ''} ({grid.describe()}) on "
+              f"{ex.description}", file=sys.stderr)
+        result = run_sweep(grid, executor=ex, periods=settings["periods"], max_periods=settings["max_periods"],
+                           progress=SweepProgress(sys.stderr))
+    paths = write_sweep(result, out)
+    for line in result.summary_lines():
+        print(line)
+    for path in paths:
+        print(f"wrote {path}")
+    return 0
+
+
 # --------------------------------------------------------------------------- parser
 
 
@@ -115,7 +175,20 @@ COMMANDS = {
     "replay": ("re-solve a stored counterexample with both methods", cmd_replay),
     "simulate": ("solve a scenario JSON and summarise it", cmd_simulate),
     "figures": ("reproduce the paper's numerical section (Figs. 3-5)", cmd_figures),
+    "sweep": ("steady-state max|e| of the Fig. 5 kind over an (f, K, A) grid, locally or on dask", cmd_sweep),
 }
+
+
+def _executor_options(parser, what: str) -> None:
+    """--workers / --scheduler / --executor (kpverify.executors.make_executor), shared by audit and sweep."""
+    parser.add_argument("--workers", type=int, default=1, metavar="N",
+                        help=f"run {what} on N local worker processes (a dask LocalCluster when dask.distributed is "
+                             "installed, else a fork pool; default 1: serial)")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help=f"run {what} on the dask.distributed cluster at ADDRESS (e.g. tcp://host:8786)")
+    parser.add_argument("--executor", choices=("auto", "processes", "dask", "serial"), default="auto",
+                        help="force the local executor: processes (fork pool), dask (LocalCluster) or serial "
+                             "(default auto)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -124,13 +197,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = {name: sub.add_parser(name, help=help_text, description=help_text) for name, (help_text, _) in COMMANDS.items()}
 
     a = p["audit"]
-    a.add_argument("--profile", default="default", metavar="{quick,default,thorough}",
+    a.add_argument("--profile", default=None, metavar="{quick,default,thorough}",
                    help="search size per claim (engine.PROFILES; default: default)")
     a.add_argument("--claims", nargs="+", metavar="ID", default=None,
                    help="claim ids (all variants) or id.variant keys; default: every claim")
-    a.add_argument("--seed", type=int, default=0, help="audit seed; claim k is searched with seed + crc32(k) (default 0)")
-    a.add_argument("--out", default="reports", metavar="DIR", help="output folder (default: reports)")
-    a.add_argument("--workers", type=int, default=1, metavar="N", help="run claims in N processes (default 1)")
+    a.add_argument("--claims-file", default=None, metavar="FILE.py",
+                   help="also audit the claims defined in this Python file (its CLAIMS list, or its Claim subclasses)")
+    a.add_argument("--seed", type=int, default=None, help="audit seed; claim k is searched with seed + crc32(k) (default 0)")
+    a.add_argument("--out", default=None, metavar="DIR", help="output folder (default: reports)")
+    a.add_argument("--resume", default=None, metavar="DIR",
+                   help="continue the interrupted audit in DIR (same profile, seed and claims; finished claims are kept)")
+    _executor_options(a, "claims")
     a.add_argument("--fail-on", choices=("refuted", "inconclusive"), default=None,
                    help="exit 1 if a claim is refuted (refuted), or refuted or inconclusive (inconclusive)")
 
@@ -144,9 +221,23 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--png", metavar="OUT", default=None, help="write a plot")
     s.add_argument("--method", choices=("reference", "euler"), default="reference",
                    help="reference: event-driven solver; euler: forward Euler with step halving (default reference)")
+    s.add_argument("--dt", type=float, default=None, metavar="STEP",
+                   help="with --method euler: this fixed step (rejected unless K*L*dt < 2; error estimate from dt/2); "
+                        "default: a stable step chosen from t_end")
 
     f = p["figures"]
     f.add_argument("--out", default="reports/figures", metavar="DIR", help="output folder (default: reports/figures)")
+
+    w = p["sweep"]
+    for opt, what in (("--hz", "frequencies f [Hz] (omega = 2 pi f)"), ("--K", "gains K"),
+                      ("--A", "sine amplitudes A (r = 1.1 + A sin(2 pi f t - pi/2))")):
+        w.add_argument(opt, required=True, metavar="SPEC",
+                       help=f"{what}: start:stop:num[:log|lin] (e.g. 0.1:10:20:log) or a comma list (e.g. 0.5,1,2)")
+    w.add_argument("--out", default="reports/sweep", metavar="DIR", help="output folder (default: reports/sweep)")
+    _executor_options(w, "sweep points")
+    w.add_argument("--periods", type=int, default=5, metavar="N", help="periods simulated first (default 5)")
+    w.add_argument("--max-periods", type=int, default=100, metavar="N",
+                   help="period budget of a point that has not settled (default 100)")
     return parser
 
 

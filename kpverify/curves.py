@@ -8,6 +8,7 @@ definition under inequality (qw)), evaluates on arrays, and serialises to a dict
 
 from __future__ import annotations
 
+import inspect
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
@@ -15,7 +16,7 @@ from typing import Callable
 
 import numpy as np
 
-from .errors import ParameterError, ParameterTypeError
+from .errors import KpverifyError, ParameterError, ParameterTypeError, prefixed
 from .validation import finite_array, finite_float
 
 
@@ -79,6 +80,9 @@ class Curve(ABC):
         return hash(repr(self))
 
 
+_TINY = float(np.finfo(float).tiny)  # the smallest normal double
+
+
 def _modulus_check(h: float, M: float) -> tuple[float, float]:
     h = finite_float("h", h, nonnegative=True)
     M = finite_float("M", M, positive=True)
@@ -112,12 +116,14 @@ class PiecewiseLinear(Curve):
         if np.any(dx <= 0):
             i = int(np.flatnonzero(dx <= 0)[0])
             raise ParameterError(
-                "x", "strictly increasing breakpoints (no duplicates)", f"x[{i}]={x[i]!r}, x[{i + 1}]={x[i + 1]!r}"
+                "x", "strictly increasing breakpoints (no duplicates)",
+                f"x[{i}]={float(x[i])!r}, x[{i + 1}]={float(x[i + 1])!r}",
             )
         dy = np.diff(y)
         if np.any(dy < 0):
             i = int(np.flatnonzero(dy < 0)[0])
-            raise ParameterError("y", "non-decreasing values", f"y[{i}]={y[i]!r} > y[{i + 1}]={y[i + 1]!r}")
+            raise ParameterError("y", "non-decreasing values",
+                                 f"y[{i}]={float(y[i])!r} > y[{i + 1}]={float(y[i + 1])!r}")
         self.x = x
         self.y = y
         self.extrapolation = extrapolation
@@ -223,7 +229,13 @@ class PiecewiseLinear(Curve):
         if i == 0:
             return float(self.x[0])
         x0, x1, y0, y1 = self.x[i - 1], self.x[i], self.y[i - 1], self.y[i]
-        return float(x0 + (level - y0) * (x1 - x0) / (y1 - y0))
+        num = (level - y0) * (x1 - x0)
+        if num < _TINY:  # level > y0 and x1 > x0: num > 0 unless it underflowed
+            # a subnormal product has lost its relative accuracy (5e-324 * 0.75 rounds to 5e-324): with rises
+            # of a few subnormals the point could land a whole piece off; the fraction (level - y0)/(y1 - y0)
+            # is a quotient of exact differences, correctly rounded
+            return float(x0 + (level - y0) / (y1 - y0) * (x1 - x0))
+        return float(x0 + num / (y1 - y0))
 
     def _mirror(self) -> "PiecewiseLinear":
         """x -> -f(-x), also non-decreasing (used for the upper end of a level set)."""
@@ -389,7 +401,10 @@ class CallableCurve(Curve):
         self.func = func
         self._lipschitz = finite_float("lipschitz", lipschitz, nonnegative=True)
         self.name = str(name)
-        self._range = CurveRange(float(inf), float(sup), bool(inf_attained), bool(sup_attained))
+        lo, hi = _range_end("inf", inf), _range_end("sup", sup)
+        if not lo <= hi:
+            raise ParameterError("sup", f"a value >= inf ({lo})", sup)
+        self._range = CurveRange(lo, hi, bool(inf_attained), bool(sup_attained))
         span = finite_float("check_span", check_span, positive=True)
         res = finite_float("check_resolution", check_resolution, positive=True)
         grid = np.linspace(-span, span, int(round(2 * span / res)) + 1)
@@ -410,8 +425,16 @@ class CallableCurve(Curve):
     def __call__(self, x):
         xa = np.asarray(x, dtype=float)
         if xa.ndim == 0:
-            return float(self.func(float(xa)))
-        return np.asarray([float(self.func(v)) for v in xa.ravel()]).reshape(xa.shape)
+            v = float(self.func(float(xa)))
+            if not math.isfinite(v) and math.isfinite(float(xa)):
+                raise ParameterError("func", "finite values", f"{v} at x={float(xa)!r}")
+            return v
+        out = np.asarray([float(self.func(v)) for v in xa.ravel()]).reshape(xa.shape)
+        bad = ~np.isfinite(out) & np.isfinite(xa)
+        if bad.any():
+            i = int(np.flatnonzero(bad.ravel())[0])
+            raise ParameterError("func", "finite values", f"{out.ravel()[i]} at x={float(xa.ravel()[i])!r}")
+        return out
 
     @property
     def lipschitz(self) -> float:
@@ -429,21 +452,43 @@ class CallableCurve(Curve):
         return {"kind": "callable", "name": self.name, "lipschitz": self._lipschitz}
 
 
+def _range_end(name: str, value) -> float:
+    """An end of a declared range: a real number, +-inf allowed, NaN not."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ParameterTypeError(name, "a real number or +-inf", value)
+    if math.isnan(value):
+        raise ParameterError(name, "a real number or +-inf (not NaN)", value)
+    return float(value)
+
+
 _KINDS = {"piecewise_linear": PiecewiseLinear, "tanh": TanhCurve, "logistic": LogisticCurve}
 
 
-def curve_from_dict(data: dict) -> Curve:
-    """Rebuild a curve written by ``Curve.to_dict`` (callables cannot be rebuilt)."""
+def curve_from_dict(data: dict, name: str = "curve") -> Curve:
+    """Rebuild a curve written by ``Curve.to_dict`` (callables cannot be rebuilt).
+
+    Errors name the field as ``<name>.<field>`` (``name`` is where the dict sits, e.g.
+    ``operator.left``): a missing or unknown field, or a value the constructor rejects.
+    """
     if not isinstance(data, dict) or "kind" not in data:
-        raise ParameterTypeError("curve", "a dict with a 'kind' field", data)
+        raise ParameterTypeError(name, "a dict with a 'kind' field", data)
     kind = data["kind"]
-    if kind not in _KINDS:
-        raise ParameterError("curve.kind", f"one of {sorted(_KINDS)}", kind)
+    if not isinstance(kind, str) or kind not in _KINDS:
+        raise ParameterError(f"{name}.kind", f"one of {sorted(_KINDS)}", kind)
+    cls = _KINDS[kind]
+    params = list(inspect.signature(cls.__init__).parameters.values())[1:]
+    fields = [p.name for p in params]
+    for p in params:
+        if p.default is inspect.Parameter.empty and p.name not in data:
+            raise ParameterError(f"{name}.{p.name}", f"a value (missing field of a {kind!r} curve)")
+    for key in data:
+        if key != "kind" and key not in fields:
+            raise ParameterError(f"{name}.{key}", f"only the fields {fields} in a {kind!r} curve", data[key])
     args = {k: v for k, v in data.items() if k != "kind"}
     try:
-        return _KINDS[kind](**args)
-    except TypeError as exc:
-        raise ParameterTypeError(f"curve ({kind})", "the fields of that kind", str(exc)) from None
+        return cls(**args)
+    except KpverifyError as exc:
+        raise prefixed(exc, name) from None
 
 
 def check_ordered(right: Curve, left: Curve, *, resolution: float = 1e-2, span: float = 1e3) -> None:

@@ -9,6 +9,7 @@ a ``ClaimResult`` with the verdict and its evidence.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from collections import Counter
@@ -20,12 +21,17 @@ from hypothesis import seed as hypothesis_seed
 from .cases import case_to_dict
 from .certification import certify
 from .coverage import CoverageCounter
+from .interrupts import check as check_interrupt
+from .work import WorkMeter
 
-#: Cases per claim for each audit profile (``kpverify audit --profile``).
+#: Search size per claim for each audit profile (``kpverify audit --profile``): at most
+#: ``max_examples`` cases and about ``work_budget`` solver work units (``kpverify.work``; a unit is
+#: ~45 us of CPU on the calibration machine).  Both are counts, so a profile gives the same cases,
+#: verdicts and counterexamples on every machine, under any load and with any number of workers.
 PROFILES = {
-    "quick": {"max_examples": 30, "time_budget": 1.0},
-    "default": {"max_examples": 300, "time_budget": 8.0},
-    "thorough": {"max_examples": 3000, "time_budget": 600.0},
+    "quick": {"max_examples": 30, "work_budget": 15_000},
+    "default": {"max_examples": 300, "work_budget": 150_000},
+    "thorough": {"max_examples": 3000, "work_budget": 15_000_000},
 }
 
 #: A violation must exceed this relative size to stop the search (so shrinking keeps it certifiable).
@@ -47,6 +53,7 @@ class ClaimResult:
     within_error: int = 0
     counterexample: dict | None = None
     elapsed: float = 0.0
+    work_units: float = 0.0
 
     def summary_row(self) -> dict:
         return {
@@ -64,6 +71,37 @@ def _json_float(x: float):
     return float(x)
 
 
+@contextlib.contextmanager
+def _without_local_constants():
+    """Hypothesis (>= 6.131) seeds draws with literals scanned from the *local* modules loaded so far
+    (``hypothesis.internal.conjecture.providers._get_local_constants``): which those are depends on
+    what the process imported before, on the working folder and on whether kpverify is installed
+    editable -- so the same seed would give different cases in a CLI run, a pytest run, a fork
+    worker and a dask worker.  Searches run with that pool empty (Hypothesis's own global constants
+    stay); the private hook is patched only if it exists."""
+    try:
+        from hypothesis.internal.conjecture import providers
+    except ImportError:  # pragma: no cover
+        yield
+        return
+    original = getattr(providers, "_get_local_constants", None)
+    cache = getattr(providers, "CONSTANTS_CACHE", None)
+    constants_type = getattr(providers, "Constants", None)
+    if original is None or constants_type is None:  # pragma: no cover - other Hypothesis versions
+        yield
+        return
+    empty = constants_type()
+    if cache is not None:
+        cache.cache.clear()
+    providers._get_local_constants = lambda: empty
+    try:
+        yield
+    finally:
+        providers._get_local_constants = original
+        if cache is not None:
+            cache.cache.clear()
+
+
 class _Violation(Exception):
     pass
 
@@ -76,21 +114,50 @@ def significant(ev) -> bool:
     return ev.violated and (ev.margin_ratio - 1.0) > SIGNIFICANCE
 
 
-def run_claim(claim, *, max_examples: int = 100, seed: int = 0, time_budget: float | None = None,
-              explicit_cases=(), phases=None) -> ClaimResult:
-    """Search ``claim`` for a certified counterexample; see the module docstring."""
+def _case_key(case) -> str:
+    import json
+
+    return json.dumps(case_to_dict(case), sort_keys=True, default=lambda o: o.tolist() if hasattr(o, "tolist") else repr(o))
+
+
+def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: float | None = None,
+              shrink_budget: float | None = None, time_budget: float | None = None, explicit_cases=(),
+              phases=None) -> ClaimResult:
+    """Search ``claim`` for a certified counterexample; see the module docstring.
+
+    ``work_budget`` (solver work units, deterministic) and ``time_budget`` (seconds, depends on
+    the machine: for interactive use only) stop the search early once spent.  After the first
+    significant violation, shrinking may spend ``shrink_budget`` more units (default: the work
+    budget); then only the failing cases already seen still fail, so Hypothesis ends with the
+    smallest of them.
+    """
     stats = {"n": 0, "decided": 0, "max_ratio": -math.inf, "within": 0}
     reasons: Counter = Counter()
     failures: list = []
+    failing: dict = {}  # case key -> evaluation, for the cases that violated the claim
     start = time.perf_counter()
+    meter = WorkMeter()
+    if shrink_budget is None:
+        shrink_budget = work_budget
 
     def probe(case):
-        if time_budget is not None and time.perf_counter() - start > time_budget and not failures:
+        check_interrupt()  # a Ctrl-C swallowed inside a gc callback still ends the search
+        if failures and shrink_budget is not None and meter.units - stats["shrink_from"] > shrink_budget:
+            ev = failing.get(_case_key(case))
+            if ev is None:
+                stats["shrink_stopped"] = True
+                return  # not evaluated: shrinking is over budget
+            failures.append((case, ev))
+            raise _Violation(f"{claim.key}: lhs {ev.lhs!r} > rhs {ev.rhs!r}")
+        if not failures and ((work_budget is not None and meter.units > work_budget)
+                             or (time_budget is not None and time.perf_counter() - start > time_budget)):
             # spent: let Hypothesis finish its remaining draws without evaluating them (raising here
             # would be taken for a failure and replayed, i.e. a Flaky error)
-            stats["out_of_time"] = True
+            stats["out_of_budget"] = "work" if work_budget is not None and meter.units > work_budget else "time"
             return
+        stats["evaluating"] = True
         ev = claim.evaluate(case, method="reference")
+        stats["evaluating"] = False
         stats["n"] += 1
         if not ev.decided:
             reasons[ev.reason or "undecided"] += 1
@@ -99,12 +166,17 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, time_budget: flo
         ratio = ev.margin_ratio
         if math.isfinite(ratio):
             stats["max_ratio"] = max(stats["max_ratio"], ratio)
-            target(max(min(ratio, 1e9), -1e9), label="margin ratio")
+            # within the error estimate the ratio is rounding noise: do not let the target phase climb on it
+            target(1.0 if ev.within_error and ratio > 1.0 else max(min(ratio, 1e9), -1e9), label="margin ratio")
         elif ratio > 0:
             stats["max_ratio"] = math.inf
         if ev.within_error:
             stats["within"] += 1
         if significant(ev):
+            if not failures:
+                stats["shrink_from"] = meter.units
+            if shrink_budget is not None:
+                failing[_case_key(case)] = ev
             failures.append((case, ev))
             raise _Violation(f"{claim.key}: lhs {ev.lhs!r} > rhs {ev.rhs!r}")
 
@@ -122,7 +194,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, time_budget: flo
         print_blob=False,
     )(test)
     test = hypothesis_seed(seed)(test)
-    with CoverageCounter() as cov:
+    with CoverageCounter() as cov, meter, _without_local_constants():
         try:
             test()
         except _Violation:
@@ -130,6 +202,8 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, time_budget: flo
         except _OutOfTime:
             pass
         except Exception as exc:  # Unsatisfiable etc.: the search could not draw valid cases
+            if stats.get("evaluating") and not failures:
+                raise  # the claim itself raised: a real error, reported as such by the caller
             if not failures and stats["n"] == 0:
                 return ClaimResult(claim.key, claim.id, claim.variant, "inconclusive", 0, 0, math.nan,
                                    reason=f"search drew no valid case ({type(exc).__name__})",
@@ -140,7 +214,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, time_budget: flo
     common = dict(
         key=claim.key, id=claim.id, variant=claim.variant, cases=stats["n"], decided=stats["decided"],
         max_margin_ratio=stats["max_ratio"] if stats["decided"] else math.nan, coverage=dict(cov.counts),
-        undecided_reasons=dict(reasons), within_error=stats["within"],
+        undecided_reasons=dict(reasons), within_error=stats["within"], work_units=round(meter.units, 1),
     )
     if failures:
         case, ev = failures[-1]  # Hypothesis replays the shrunk example last
@@ -156,7 +230,9 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, time_budget: flo
         return ClaimResult(verdict="inconclusive", reason=f"no case could decide the claim: {why}",
                            elapsed=elapsed, **common)
     reason = f"{stats['decided']} decided cases without a violation"
-    if stats.get("out_of_time"):
+    if stats.get("out_of_budget") == "work":
+        reason += f" (search stopped by the {work_budget:g}-unit work budget)"
+    elif stats.get("out_of_budget") == "time":
         reason += f" (search stopped by the {time_budget:g} s time budget)"
     if reasons:
         reason += f"; {sum(reasons.values())} undecided ({', '.join(reasons)})"

@@ -36,6 +36,28 @@ class ParameterTypeError(KpverifyError, TypeError):
         super().__init__(msg)
 
 
-def _short(value: object, limit: int = 80) -> str:
+def renamed(exc: KpverifyError, parameter: str) -> KpverifyError:
+    """A copy of ``exc`` (same class, expected and got) naming ``parameter`` instead.
+
+    Used where a nested description is read (``operator.left.x``, ``signal.value``,
+    ``initial.w0``): the inner constructor names its own argument, the reader the field.
+    """
+    if not isinstance(exc, (ParameterError, ParameterTypeError)):
+        return exc
+    new = type(exc)(parameter, exc.expected, exc.got)
+    new.__cause__ = exc.__cause__
+    return new
+
+
+def prefixed(exc: KpverifyError, prefix: str) -> KpverifyError:
+    """``exc`` naming ``<prefix>.<parameter>``, unless its parameter already starts with ``prefix``."""
+    name = getattr(exc, "parameter", None)
+    if name is None or name == prefix or name.startswith((prefix + ".", prefix + "[", prefix + " (")):
+        return exc
+    return renamed(exc, f"{prefix}.{name}")
+
+
+def _short(value: object, limit: int = 200) -> str:
+    """``repr(value)``, cut to ``limit`` characters (a file path plus the reason fits)."""
     text = repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."

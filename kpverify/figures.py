@@ -264,20 +264,17 @@ def _period_stats(sol, r, T, n_per):
     }
 
 
-def fig5_case(op, hz: float, K: float, periods: int = 5, tol: float = 1e-6, max_periods: int = 100,
-              chunk: int = 5, n_per: int = 400, notes=None) -> dict:
-    """Steady-state max |e| over the last period of a >= ``periods``-period simulation.
+def steady_state_case(op, r, K: float, expr: str, periods: int = 5, tol: float = 1e-6, max_periods: int = 100,
+                      chunk: int = 5, n_per: int = 400, notes=None, plot: bool = True) -> dict:
+    """Steady-state max |e| of the T-periodic input ``r`` (T = ``r.period``); see :func:`fig5_case`.
 
-    Settled when, between the last two periods, max |e| differs by <= tol, w(t) and
-    w(t - T) differ by <= tol and u(t) - u(t - T) <= tol at the period end.  Otherwise the
-    run is continued (from the exact final u and state -- r is T-periodic, so restarting
-    at t = 0 is the same as continuing) by ``chunk`` periods, up to ``max_periods``.
+    ``expr`` is the Python expression of ``r`` shown in the ``call`` strings; ``plot=False``
+    skips the dense e(t) of the first run (the ``_plot`` key).
     """
     notes = [] if notes is None else notes
-    r = Sine.paper_fig5(hz)
     T = r.period
     t5 = periods * T
-    call = _call_str(f"Sine.paper_fig5({hz:g})", K, t5)
+    call = _call_str(expr, K, t5)
     sol, wall = _timed_solve(op, r, K, t5, call, notes)
     st5 = _period_stats(sol, r, T, n_per)
     first = sol
@@ -291,24 +288,42 @@ def fig5_case(op, hz: float, K: float, periods: int = 5, tol: float = 1e-6, max_
         c = min(chunk, max_periods - total)
         c = max(c, 2)
         w0 = np.asarray(sol.final_state, float)
-        call_c = _call_str(f"Sine.paper_fig5({hz:g})", K, c * T, u0=float(sol.u[-1]), w0=f"{w0.tolist()!r}")
+        call_c = _call_str(expr, K, c * T, u0=float(sol.u[-1]), w0=f"{w0.tolist()!r}")
         sol, wall_c = _timed_solve(op, r, K, c * T, call_c, notes, u0=float(sol.u[-1]), w0=w0)
         st = _period_stats(sol, r, T, n_per)
         total += c
         err_sum += sol.error_estimate
         err_max = max(err_max, sol.error_estimate)
         wall_total += wall_c
-    # e(t) of the first run, for the time plot
-    tt = _grid(first, 0.0, t5, 250 * periods)
-    return {
-        "hz": hz, "omega": r.omega, "K": K, "period": T, "call": call,
+    out = {
+        "K": K, "period": T, "call": call,
         "wall_s_5": wall, "wall_s_total": wall_total, "events_5": len(first.events),
         "error_estimate_5": float(first.error_estimate), "error_estimate_sum": float(err_sum),
         "error_estimate_max": float(err_max),
         "at_5_periods": st5, "periods": total, "final": st, "settled": bool(settled(st)),
         "max_abs_e": st["max_abs_e_last"],
-        "_plot": {"t": tt, "e": _e_at(first, r, tt)},
     }
+    if plot:
+        # e(t) of the first run, for the time plot
+        tt = _grid(first, 0.0, t5, 250 * periods)
+        out["_plot"] = {"t": tt, "e": _e_at(first, r, tt)}
+    return out
+
+
+def fig5_case(op, hz: float, K: float, periods: int = 5, tol: float = 1e-6, max_periods: int = 100,
+              chunk: int = 5, n_per: int = 400, notes=None) -> dict:
+    """Steady-state max |e| over the last period of a >= ``periods``-period simulation.
+
+    Settled when, between the last two periods, max |e| differs by <= tol, w(t) and
+    w(t - T) differ by <= tol and u(t) - u(t - T) <= tol at the period end.  Otherwise the
+    run is continued (from the exact final u and state -- r is T-periodic, so restarting
+    at t = 0 is the same as continuing) by ``chunk`` periods, up to ``max_periods``.
+    (The computation is :func:`steady_state_case` on ``Sine.paper_fig5(hz)``.)
+    """
+    r = Sine.paper_fig5(hz)
+    case = steady_state_case(op, r, K, f"Sine.paper_fig5({hz:g})", periods=periods, tol=tol,
+                             max_periods=max_periods, chunk=chunk, n_per=n_per, notes=notes)
+    return {"hz": hz, "omega": r.omega, **case}
 
 
 def linear_prediction(A: float, omega, k: float, K: float):

@@ -16,9 +16,17 @@ def load_json(path, what: str = "file") -> dict:
     if not p.is_file():
         raise ParameterError(what, "an existing JSON file", str(p))
     try:
-        return json.loads(p.read_text())
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ParameterError(what, f"a UTF-8 text file (byte {exc.start} is not UTF-8)", str(p)) from None
+    except OSError as exc:
+        raise ParameterError(what, "a readable JSON file", f"{p} ({exc.strerror or exc})") from None
+    try:
+        return json.loads(text)
     except json.JSONDecodeError as exc:
         raise ParameterError(what, f"valid JSON ({exc.msg} at line {exc.lineno})", str(p)) from None
+    except RecursionError:
+        raise ParameterError(what, "valid JSON (nested too deeply to read)", str(p)) from None
 
 
 def write_bytes_atomic(path, data: bytes) -> Path:

@@ -21,9 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import KpverifyError, ParameterError, ParameterTypeError
+from .errors import KpverifyError, ParameterError, ParameterTypeError, renamed
 from .io import load_json
 from .recordings import CurveArrays, TraceArrays, ViolationArrays, write_recording
+from .validation import finite_float
 
 #: Grid points added to the solver's own points when sampling a trajectory.
 GRID_POINTS = 4001
@@ -115,16 +116,33 @@ def _eval_curve(curve, x: np.ndarray):
     return y if np.all(np.isfinite(y)) else None
 
 
-def _solve(case, which: int, method: str):
+def _solve(case, which: int, method: str, dt: float | None = None):
     if method == "reference":
         return case.solve(which, method="reference")
     if method in ("euler", "independent"):
-        from .certification import euler_with_estimate
-
         op, r = case.build()
         init = case.initial if which == 0 else case.second
+        if dt is not None:
+            return _euler_at(op, r, case.K, init, case.t_end, dt)
+        from .certification import euler_with_estimate
+
         return euler_with_estimate(op, r, K=case.K, u0=init.u0, w0=init.w0, t_end=case.t_end)
     raise ParameterError("method", f"one of {SIMULATE_METHODS}", method)
+
+
+def _euler_at(op, r, K, init, t_end, dt):
+    """Forward Euler with the step ``dt`` (``simulate --dt``); error estimate 2 max|u_dt - u_dt/2| (and w)."""
+    from .solvers import solve
+
+    try:
+        sol = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt)
+        half = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt / 2)
+    except ParameterError as exc:
+        raise (renamed(exc, "--dt") if exc.parameter == "dt" else exc) from None
+    grid = np.linspace(0.0, t_end, 2001)
+    (u1, w1), (u2, w2) = sol.at(grid), half.at(grid)
+    sol.error_estimate = 2.0 * max(float(np.max(np.abs(u1 - u2))), float(np.max(np.abs(w1 - w2))))
+    return sol
 
 
 def _phase_curves(bc, traces) -> list:
@@ -143,7 +161,8 @@ def _phase_curves(bc, traces) -> list:
     return out
 
 
-def case_view(case, claim=None, evaluation=None, *, method: str = "reference", grid: int = GRID_POINTS) -> CaseView:
+def case_view(case, claim=None, evaluation=None, *, method: str = "reference", grid: int = GRID_POINTS,
+              dt: float | None = None) -> CaseView:
     """Solve (or, for an operator-level case, evaluate) ``case`` and collect the arrays to show.
 
     With ``claim`` and its ``evaluation`` of the case the view also holds the
@@ -155,7 +174,7 @@ def case_view(case, claim=None, evaluation=None, *, method: str = "reference", g
     if isinstance(case, OperatorCase):
         view = _operator_view(case)
     else:
-        view = _scenario_view(case, method, grid)
+        view = _scenario_view(case, method, grid, dt)
     if claim is not None and evaluation is not None:
         view.violation, note = violation_view(claim, case, evaluation, view.traces, method)
         if note:
@@ -163,13 +182,13 @@ def case_view(case, claim=None, evaluation=None, *, method: str = "reference", g
     return view
 
 
-def _scenario_view(case, method: str, grid: int) -> CaseView:
+def _scenario_view(case, method: str, grid: int, dt: float | None = None) -> CaseView:
     op, r = case.build()
     bc = boundary_curves(op)
     traces, sols = [], []
     inits = [0] + ([1] if case.second is not None else [])
     for which in inits:
-        sol = _solve(case, which, method)
+        sol = _solve(case, which, method, dt)
         t = np.union1d(np.asarray(sol.t, float), np.linspace(float(sol.t[0]), sol.t_end, grid))
         u, w = sol.at(t)
         u, w = np.asarray(u, float), np.asarray(w, float)
@@ -308,6 +327,7 @@ def check_rrd_path(path) -> Path:
     p = Path(path)
     if p.suffix != ".rrd":
         raise ParameterError("--rrd", "a file name ending in '.rrd'", str(p))
+    _check_writable(p, "--rrd")
     return p
 
 
@@ -315,7 +335,32 @@ def check_png_path(path) -> Path:
     p = Path(path)
     if p.suffix.lower() != ".png":
         raise ParameterError("--png", "a file name ending in '.png'", str(p))
+    _check_writable(p, "--png")
     return p
+
+
+def _check_writable(p: Path, what: str) -> None:
+    """Fail before any work when ``p`` cannot be written: a folder, or a parent that is a file or takes no files.
+
+    The nearest existing ancestor is test-written (a temporary file, removed at once);
+    folders that do not exist yet are created only when the output is written.
+    """
+    import os
+    import tempfile
+
+    if p.is_dir():
+        raise ParameterError(what, "a file path, not a folder", str(p))
+    anc = p.parent
+    while not anc.exists() and anc != anc.parent:
+        anc = anc.parent
+    if not anc.is_dir():
+        raise ParameterError(what, "a path in a writable folder", f"{p} ({anc} is not a folder)")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".kpverify-write-test.", dir=anc)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as exc:
+        raise ParameterError(what, "a path in a writable folder", f"{p} ({exc.strerror or exc})") from None
 
 
 def _ensure_parent(p: Path, what: str) -> None:
@@ -323,6 +368,16 @@ def _ensure_parent(p: Path, what: str) -> None:
         p.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ParameterError(what, "a path in a writable folder", f"{p} ({exc.strerror})") from None
+
+
+def _naming(what: str, fn, *args, **kw):
+    """``fn(*args, **kw)`` with a writer's error about its path (``out``, ``path``) renamed to ``what``."""
+    try:
+        return fn(*args, **kw)
+    except ParameterError as exc:
+        if exc.parameter in ("out", "path"):
+            raise renamed(exc, what) from None
+        raise
 
 
 def write_replay_recording(outcome: ReplayOutcome, path, source) -> Path:
@@ -333,7 +388,7 @@ def write_replay_recording(outcome: ReplayOutcome, path, source) -> Path:
     view = case_view(outcome.case, outcome.claim, outcome.evaluation)
     md = counterexample_markdown(outcome.record, replay_command=f"kpverify replay {source}",
                                  error_estimate=view.error_estimate, notes=view.notes)
-    return write_view_recording(p, view, md)
+    return _naming("--rrd", write_view_recording, p, view, md)
 
 
 # --------------------------------------------------------------------------- simulate
@@ -365,6 +420,7 @@ class SimulationOutcome:
     scenario: object
     method: str
     view: CaseView
+    dt: float | None = None
 
     def summary(self) -> list[dict]:
         out = []
@@ -385,7 +441,7 @@ class SimulationOutcome:
     def lines(self) -> list[str]:
         sc = self.scenario
         out = [f"scenario: operator {sc.operator.get('kind')}, signal {sc.signal.get('kind')}, K {sc.K:g}, "
-               f"t_end {sc.t_end:g}, method {self.method}"]
+               f"t_end {sc.t_end:g}, method {self.method}" + (f", dt {self.dt:g}" if self.dt is not None else "")]
         for s in self.summary():
             out.append(
                 f"{s['label']}: final u {s['u']:.10g}  w {s['w']:.10g}  e {s['e']:.10g}  max|e| {s['max_abs_e']:.10g}  "
@@ -394,11 +450,17 @@ class SimulationOutcome:
         return out
 
 
-def simulate(path, method: str = "reference") -> SimulationOutcome:
+def simulate(path, method: str = "reference", dt: float | None = None) -> SimulationOutcome:
+    """Solve a scenario file; ``dt`` (``--dt``, Euler only) fixes the Euler step (checked: K*L*dt < 2)."""
     if method not in SIMULATE_METHODS:
         raise ParameterError("--method", f"one of {SIMULATE_METHODS}", method)
+    if dt is not None:
+        if method != "euler":
+            raise ParameterError("--dt", "--method euler with it (the reference solver picks its own steps)",
+                                 dt)
+        dt = finite_float("--dt", dt, positive=True)
     sc = load_scenario(path)
-    return SimulationOutcome(sc, method, case_view(sc, method=method))
+    return SimulationOutcome(sc, method, case_view(sc, method=method, dt=dt), dt)
 
 
 def simulation_markdown(outcome: SimulationOutcome, source: str) -> str:
@@ -418,9 +480,10 @@ def write_simulation_outputs(outcome: SimulationOutcome, source: str, rrd=None, 
     if rrd is not None:
         p = check_rrd_path(rrd)
         _ensure_parent(p, "--rrd")
-        written.append(write_view_recording(p, outcome.view, simulation_markdown(outcome, source)))
+        written.append(_naming("--rrd", write_view_recording, p, outcome.view, simulation_markdown(outcome, source)))
     if png is not None:
         p = check_png_path(png)
         _ensure_parent(p, "--png")
-        written.append(plot_view(p, outcome.view, title=f"simulate {Path(source).name} ({outcome.method})"))
+        title = f"simulate {Path(source).name} ({outcome.method})"
+        written.append(_naming("--png", plot_view, p, outcome.view, title=title))
     return written

@@ -13,7 +13,7 @@ import math
 import re
 from dataclasses import dataclass, field
 
-VERDICTS = ("holds", "refuted", "inconclusive")
+VERDICTS = ("holds", "refuted", "inconclusive", "unfinished")
 _LIST_LIMIT = 12
 
 
@@ -276,6 +276,10 @@ def claim_section(entry: ReportEntry, *, record: dict | None = None) -> list[str
     lines = [f"## {section_title(r)}", ""]
     lines.append(f"**Verdict: {r.verdict}** — {r.reason}" if r.reason else f"**Verdict: {r.verdict}**")
     lines.append("")
+    if r.verdict == "unfinished":
+        if c.get("statement"):
+            lines += ["**Statement.**", "", f"> {c['statement']}", ""]
+        return lines
     if entry.error:
         lines += ["The claim raised an error instead of returning a result:", "", "```", entry.error.rstrip(), "```", ""]
     if c.get("paper_ref"):
@@ -345,19 +349,29 @@ def render_audit(entries, *, meta: dict) -> str:
     counts = {v: sum(1 for e in entries if e.result.verdict == v) for v in VERDICTS}
     settings = meta.get("profile_settings") or {}
     budget = settings.get("time_budget")
+    work = settings.get("work_budget")
     lines = [
         "# Theorem audit",
         "",
         f"Paper: {meta.get('paper', 'Kopfova & Ruderman, KP-hysteresis inversion-free feedforward control')}.",
         "",
+    ]
+    if counts["unfinished"]:
+        lines += [f"> **Partial report** ({meta.get('interrupted') or 'the audit is still running'}): "
+                  f"{counts['unfinished']} of {len(entries)} claims are unfinished. "
+                  "Continue with `kpverify audit --resume DIR` (DIR: this folder).", ""]
+    lines += [
         f"kpverify {meta.get('kpverify_version')}, profile **{meta.get('profile')}** "
         f"(up to {settings.get('max_examples', '?')} cases per claim"
-        + (f", time budget {num(budget)} s per claim" if budget is not None else "") + f"), seed {meta.get('seed')}."
+        + (f", work budget {work:g} solver units per claim" if work is not None else "")
+        + (f", time budget {num(budget)} s per claim" if budget is not None else "") + f"), seed {meta.get('seed')}"
+        + (f", claims file `{meta['claims_file']}`" if meta.get("claims_file") else "") + "."
         + (f" Took {meta['elapsed_seconds']:.1f} s" + (f" with {meta['workers']} workers" if meta.get("workers", 1) > 1 else "")
            + "." if meta.get("elapsed_seconds") is not None else ""),
         "",
         f"{len(entries)} claims: {counts['refuted']} refuted, {counts['holds']} hold, "
-        f"{counts['inconclusive']} inconclusive.",
+        f"{counts['inconclusive']} inconclusive" + (f", {counts['unfinished']} unfinished" if counts["unfinished"] else "")
+        + ".",
         "",
         "## Summary",
         "",

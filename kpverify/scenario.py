@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import ParameterError, ParameterTypeError
+from .errors import KpverifyError, ParameterError, ParameterTypeError, prefixed, renamed
 from .validation import finite_float
 
 SCHEMA_VERSION = 1
@@ -37,6 +37,18 @@ def _state_from_json(name: str, value):
             raise ParameterError(name, "finite state entries", value)
         return arr
     return finite_float(name, value)
+
+
+def _as_field(exc, name: str):
+    """An operator's error about its initial state, naming the scenario field (``initial.w0``)."""
+    param = getattr(exc, "parameter", "") or ""
+    if param == "u0":
+        return renamed(exc, f"{name}.u0")
+    if param in ("w0", "s0", "state0"):
+        return renamed(exc, f"{name}.w0")
+    if param.startswith("state0["):
+        return renamed(exc, f"{name}.w0{param[len('state0'):]}")
+    return exc
 
 
 @dataclass
@@ -77,7 +89,12 @@ class Scenario:
             from .operators import operator_from_dict
             from .signals import signal_from_dict
 
-            self._built = (operator_from_dict(self.operator), signal_from_dict(self.signal))
+            op = operator_from_dict(self.operator)
+            try:
+                r = signal_from_dict(self.signal)
+            except KpverifyError as exc:
+                raise prefixed(exc, "signal") from None
+            self._built = (op, r)
         return self._built
 
     def solve(self, which: int = 0, method: str = "reference", **kw):
@@ -109,8 +126,12 @@ class Scenario:
     def from_dict(cls, data: dict) -> "Scenario":
         if not isinstance(data, dict):
             raise ParameterTypeError("scenario", "a JSON object", data)
-        version = data.get("schema_version")
-        if version != SCHEMA_VERSION:
+        if "schema" in data and data["schema"] != "kpverify.scenario":
+            raise ParameterError("schema", "'kpverify.scenario'", data["schema"])
+        if "schema_version" not in data:
+            raise ParameterError("schema_version", f"{SCHEMA_VERSION} (missing field)")
+        version = data["schema_version"]
+        if isinstance(version, bool) or version != SCHEMA_VERSION:
             raise ParameterError("schema_version", f"{SCHEMA_VERSION}", version)
         for key in ("operator", "signal", "K", "initial", "t_end"):
             if key not in data:
@@ -125,9 +146,18 @@ class Scenario:
             initial=InitialState.from_dict(data["initial"], "initial"),
             t_end=finite_float("t_end", data["t_end"], positive=True),
             second=InitialState.from_dict(data["second"], "second") if data.get("second") is not None else None,
-            note=str(data.get("note", "")),
+            note=data.get("note") or "",
         )
-        sc.build()  # validates operator and signal now
+        if not isinstance(sc.note, str):
+            raise ParameterTypeError("note", "a string", sc.note)
+        op, _ = sc.build()  # validates operator and signal now
+        for name, init in (("initial", sc.initial), ("second", sc.second)):
+            if init is None:
+                continue
+            try:  # w0 against the operator (its shape; its admissible interval for a strict operator)
+                op.initial_state(init.u0, init.w0)
+            except KpverifyError as exc:
+                raise _as_field(exc, name) from None
         return sc
 
     @classmethod

@@ -701,6 +701,13 @@ class Signal(ABC):
     def _is_constant(self) -> bool:
         return False
 
+    def validate_until(self, t_end) -> None:
+        """Check the signal's declarations on [0, t_end] (the solvers call it with their horizon).
+
+        A no-op for the closed-form signals (checked at construction); ``CallableSignal``
+        extends its sampled checks, ``Sum`` asks its terms.
+        """
+
     # --- breakpoints -----------------------------------------------------------------------
     def breakpoints(self, t0, t1) -> np.ndarray:
         """Sorted times in the open interval (t0, t1) where r or r' is discontinuous."""
@@ -1493,18 +1500,19 @@ class PiecewiseLinearSignal(Signal):
         if tk.shape != vk.shape:
             raise ParameterError("values", f"as many values as knots t ({tk.size})", f"{vk.size} values")
         if tk[0] != 0.0:
-            raise ParameterError("t", "knots starting at t[0] = 0", f"t[0]={tk[0]!r}")
+            raise ParameterError("t", "knots starting at t[0] = 0", f"t[0]={float(tk[0])!r}")
         dt = np.diff(tk)
         if np.any(dt <= 0):
             i = int(np.flatnonzero(dt <= 0)[0])
-            raise ParameterError("t", "strictly increasing knots", f"t[{i}]={tk[i]!r}, t[{i + 1}]={tk[i + 1]!r}")
+            raise ParameterError("t", "strictly increasing knots",
+                                 f"t[{i}]={float(tk[i])!r}, t[{i + 1}]={float(tk[i + 1])!r}")
         if period is not None:
             period = finite_float("period", period, positive=True)
             if period != tk[-1]:
-                raise ParameterError("period", f"equal to the last knot t[-1] = {tk[-1]!r}", period)
+                raise ParameterError("period", f"equal to the last knot t[-1] = {float(tk[-1])!r}", period)
             if vk[0] != vk[-1]:
                 raise ParameterError("values", "values[0] == values[-1] for a periodic signal (continuity)",
-                                     f"values[0]={vk[0]!r}, values[-1]={vk[-1]!r}")
+                                     f"values[0]={float(vk[0])!r}, values[-1]={float(vk[-1])!r}")
         self.t = tk
         self.values = vk
         self._period = period
@@ -1809,6 +1817,10 @@ class Sum(Signal):
     def _next_breakpoint(self, t):
         return min(s._next_breakpoint(t) for s in self.terms)
 
+    def validate_until(self, t_end) -> None:
+        for s in self.terms:
+            s.validate_until(t_end)
+
     def _exp_integral(self, t0, t1, lam):
         return math.fsum(s._exp_integral(t0, t1, lam) for s in self.terms)
 
@@ -1826,7 +1838,9 @@ class CallableSignal(Signal):
     ``check_resolution``: a non-finite value raises ParameterError naming ``func``, a
     difference quotient above ``lipschitz`` (beyond rounding) one naming ``lipschitz``,
     a sample outside declared ``bounds`` one naming ``bounds``, a violated declared
-    ``period`` one naming ``period``.  Undeclared bounds are reported as (-inf, inf).
+    ``period`` one naming ``period``; the solvers extend the first three checks to their
+    horizon when it is beyond ``check_horizon`` (``validate_until``).  Undeclared bounds
+    are reported as (-inf, inf).
     ``lipschitz_on`` returns the declared global bound; ``derivative`` is a one-sided
     second-order finite difference clipped to [-lipschitz, lipschitz] (approximate).
     ``breakpoints`` (keyword) declares the times where r' jumps (for a periodic signal:
@@ -1894,7 +1908,7 @@ class CallableSignal(Signal):
             out = np.asarray([self._call_scalar(float(v)) for v in t.ravel()], float).reshape(t.shape)
         if out.size and not np.all(np.isfinite(out)):
             bad = int(np.flatnonzero(~np.isfinite(out.ravel()))[0])
-            raise ParameterError("func", "finite values", f"{out.ravel()[bad]} at t={t.ravel()[bad]!r}")
+            raise ParameterError("func", "finite values", f"{out.ravel()[bad]} at t={float(t.ravel()[bad])!r}")
         return out
 
     def _check(self):
@@ -1907,7 +1921,7 @@ class CallableSignal(Signal):
         vals = np.asarray([self._call_scalar(float(g)) for g in grid], float)
         if not np.all(np.isfinite(vals)):
             i = int(np.flatnonzero(~np.isfinite(vals))[0])
-            raise ParameterError("func", "finite values", f"{vals[i]} at t={grid[i]!r}")
+            raise ParameterError("func", "finite values", f"{vals[i]} at t={float(grid[i])!r}")
         # vectorised evaluation if it reproduces the pointwise values
         self._vectorized = False
         try:
@@ -1918,6 +1932,44 @@ class CallableSignal(Signal):
                 self._vectorized = True
         except Exception:
             pass
+        self._check_samples(grid, vals)
+        self._checked_until = H
+        scale = float(np.max(np.abs(vals)))
+        if self._period is not None:
+            shifted = self._raw(grid + self._period)
+            tol = 1e-9 * max(1.0, scale)
+            dev = np.abs(shifted - vals)
+            if np.any(dev > tol):
+                i = int(np.argmax(dev))
+                raise ParameterError("period", f"a period of func (r(t + T) = r(t); at t={grid[i]:.6g} "
+                                     f"they differ by {dev[i]:.3g})", self._period)
+        self._range_scale = float(vals.max() - vals.min()) if vals.size else 0.0
+        self._abs_scale = scale
+
+    def validate_until(self, t_end) -> None:
+        """Extend the construction checks (finite values, ``lipschitz``, ``bounds``) to [0, t_end].
+
+        The solvers call this with their horizon: a declaration that fails beyond
+        ``check_horizon`` is then reported (ParameterError naming ``func``, ``lipschitz``
+        or ``bounds``) instead of silently used.  A periodic signal is checked over one
+        period at most.
+        """
+        t_end = finite_float("t_end", t_end, nonnegative=True)
+        until = t_end if self._period is None else min(t_end, self._period)
+        t0 = self._checked_until
+        if until <= t0:
+            return
+        res = self.check_resolution
+        n = int(math.ceil((until - t0) / res))
+        if n > 10_000_000:
+            raise ParameterError("t_end", f"a horizon a callable signal can be checked on: at most 1e7 intervals of "
+                                 f"check_resolution = {res:g} beyond check_horizon = {self.check_horizon:g}", t_end)
+        grid = np.linspace(t0, until, n + 1)
+        self._check_samples(grid, self._raw(grid))
+        self._checked_until = until
+
+    def _check_samples(self, grid: np.ndarray, vals: np.ndarray) -> None:
+        """The Lipschitz and bounds declarations on consecutive samples ``vals`` at ``grid``."""
         dt = np.diff(grid)
         d = np.abs(np.diff(vals))
         allowance = 8 * _EPS * np.maximum(np.abs(vals[:-1]), np.abs(vals[1:])) / dt
@@ -1934,18 +1986,8 @@ class CallableSignal(Signal):
             out = (vals < lo - tol) | (vals > hi + tol)
             if np.any(out):
                 i = int(np.flatnonzero(out)[0])
-                raise ParameterError("bounds", f"an enclosure of the samples (r({grid[i]:.6g}) = {vals[i]!r})",
+                raise ParameterError("bounds", f"an enclosure of the samples (r({grid[i]:.6g}) = {float(vals[i])!r})",
                                      list(self._bounds))
-        if self._period is not None:
-            shifted = self._raw(grid + self._period)
-            tol = 1e-9 * max(1.0, scale)
-            dev = np.abs(shifted - vals)
-            if np.any(dev > tol):
-                i = int(np.argmax(dev))
-                raise ParameterError("period", f"a period of func (r(t + T) = r(t); at t={grid[i]:.6g} "
-                                     f"they differ by {dev[i]:.3g})", self._period)
-        self._range_scale = float(vals.max() - vals.min()) if vals.size else 0.0
-        self._abs_scale = scale
 
     # --- interface -----------------------------------------------------------------------
     def _eval(self, t):

@@ -477,32 +477,6 @@ def test_warnings_are_counted_not_printed(tiny, tmp_path, capsys):
     assert "warnings raised during the search" in (tmp_path / "audit.md").read_text()
 
 
-def _sleep(seconds):
-    import signal
-    import time
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # like the audit's workers
-    time.sleep(seconds)
-
-
-def test_interrupt_terminates_running_workers():
-    import time
-    from concurrent.futures import ProcessPoolExecutor
-
-    from kpverify.audit import _mp_context, _terminate
-
-    pool = ProcessPoolExecutor(max_workers=2, mp_context=_mp_context())
-    futures = [pool.submit(_sleep, 60) for _ in range(3)]
-    time.sleep(0.5)
-    procs = list(pool._processes.values())
-    assert procs
-    start = time.monotonic()
-    _terminate(pool)
-    assert time.monotonic() - start < 10
-    assert all(not p.is_alive() for p in procs)
-    assert futures[2].cancelled() or futures[2].done()
-
-
 def test_operator_level_case_plot_and_recording(tmp_path):
     from kpverify.cases import OperatorCase
     from kpverify.plots import plot_view

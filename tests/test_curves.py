@@ -2,17 +2,20 @@
 
 from __future__ import annotations
 
+import bisect
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from kpverify import CallableCurve, LogisticCurve, ParameterError, ParameterTypeError, PiecewiseLinear, TanhCurve
 from kpverify.curves import check_ordered, curve_from_dict
 
 SETTINGS = settings(deadline=None, max_examples=60)
+EPS = np.finfo(float).eps
 coord = st.floats(-10, 10, allow_nan=False, allow_infinity=False)
 
 
@@ -82,10 +85,22 @@ def test_range_attained_flags():
 
 @SETTINGS
 @given(pl_curves())
+# a grid point one ulp (5.6e-17) left of the knot 0.29...: c there is 2.25 - 1 ulp (correctly rounded), so the
+# quotient over that step is 4.4e-16 / 5.6e-17 = 8.0 although the exact slope is L = 7.7577
+@example(c=PiecewiseLinear([0.0, 0.2900343758777298, 0.5800687517554596], [0.0, 2.25, 2.25]))
 def test_lipschitz_is_the_largest_difference_quotient(c):
     grid = np.union1d(np.linspace(c.x[0] - 3, c.x[-1] + 3, 801), c.x)
-    q = np.diff(c(grid)) / np.diff(grid)
-    assert np.all(q <= c.lipschitz * (1 + 1e-9) + 1e-12)
+    v = c(grid)
+    h = np.diff(grid)
+    q = np.diff(v) / h
+    # Every grid step lies inside one piece (the knots are grid points), so its exact quotient is that piece's
+    # slope <= L; only rounding of the two values can push q above L.  np.interp computes y_j + s (x - x_j)
+    # (s = dy/dx rounded: 3 roundings; x - x_j, the product, the sum: 1 each), so a value is off by at most
+    # (5 |s (x - x_j)| + |f|) eps/2 <= 5.5 eps Y, Y = max |c| over the grid (|s (x - x_j)| = |f - y_j| <= 2 Y);
+    # the linear extensions y_end + s (x - x_end) likewise.  Two values: <= 11 eps Y, divided by h.  That is
+    # ~1e-13 Y for the 801-point steps and only dominates for the ulp-sized steps next to a knot.
+    rounding = 12 * EPS * float(np.max(np.abs(v))) / h
+    assert np.all(q <= c.lipschitz * (1 + 1e-9) + 1e-12 + rounding)
     assert q.max() >= c.lipschitz * (1 - 1e-9) - 1e-12
 
 
@@ -113,8 +128,26 @@ def test_sigmoid_modulus_against_brute_force(curve, h, M):
     assert brute - 1e-9 <= exact <= brute + 1e-6
 
 
+def _exact_value(c: PiecewiseLinear, x: float) -> Fraction:
+    """c(x) in exact arithmetic: the line through the (float) knots, the (float) end slopes outside."""
+    X, Y = [Fraction(v) for v in c.x], [Fraction(v) for v in c.y]
+    x = Fraction(float(x))
+    if x <= X[0]:
+        return Y[0] + Fraction(c.left_slope) * (x - X[0])
+    if x >= X[-1]:
+        return Y[-1] + Fraction(c.right_slope) * (x - X[-1])
+    i = bisect.bisect_right(X, x)  # X[i-1] <= x < X[i]
+    return Y[i - 1] + (Y[i] - Y[i - 1]) * (x - X[i - 1]) / (X[i] - X[i - 1])
+
+
 @SETTINGS
 @given(pl_curves(), st.floats(0.0, 1.0))
+# the values rise by 5 ulps (1.1e-15) over [0, 1]: 1e-6 beyond either end of a level set c changes by 1e-21,
+# far below an ulp of 1, so c evaluated in floats equals the level there; exactly, it does not
+@example(c=PiecewiseLinear([0.0, 1.0], [1.0, 1.000000000000001]), frac=1.0)
+@example(c=PiecewiseLinear([0.0, 1.0], [1.0, 1.000000000000001]), frac=0.0)
+# a rise of one subnormal: (level - y0) * dx rounded to twice its value and put hi at 5.75 (a library bug)
+@example(c=PiecewiseLinear([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 6.75], [0.0] * 7 + [5e-324]), frac=0.0)
 def test_level_set(c, frac):
     rng = c.range
     lo_v = c.y[0]
@@ -127,11 +160,13 @@ def test_level_set(c, frac):
     for x in (lo, hi):
         if math.isfinite(x):
             assert abs(c(x) - level) <= 1e-9 * max(1.0, abs(level))
+    # just outside the level set the curve is off the level: checked exactly, since a double near the level
+    # cannot resolve a change below an ulp of it (c rises by slope * 1e-6, which may be far less)
     eps = 1e-6
     if math.isfinite(lo):
-        assert c(lo - eps) < level
+        assert _exact_value(c, lo - eps) < level
     if math.isfinite(hi):
-        assert c(hi + eps) > level
+        assert _exact_value(c, hi + eps) > level
     # a level outside the range has an empty level set
     if rng.sup_attained:
         assert c.level_set(rng.sup + 1.0) is None
@@ -148,6 +183,10 @@ def test_level_set_of_plateaus_and_extensions():
     assert c.level_set(2.5) is None
     lin = PiecewiseLinear([0.0, 1.0], [0.0, 1.0], extrapolation="linear")
     assert lin.level_set(-3.0) == (-3.0, -3.0) and lin.level_set(5.0) == (5.0, 5.0)
+    # rises of a few subnormals: the ends stay on the right knots (the product (level - y0) * dx would underflow)
+    tiny = PiecewiseLinear([0.0, 0.75], [0.0, 5e-324])
+    assert tiny.level_set(0.0) == (-math.inf, 0.0) and tiny.level_set(5e-324) == (0.75, math.inf)
+    assert PiecewiseLinear([0.0, 0.05], [0.0, 1e-322]).level_set(5e-323) == (0.025, 0.025)
 
 
 # --- check_ordered (gamma_r <= gamma_l) ---------------------------------------

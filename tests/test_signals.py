@@ -203,7 +203,9 @@ def reference(sig, t0, t1, lam, piece=None, extra=()):
         with np.errstate(under="ignore"):
             scale += 0.5 * (b - a) * float(np.sum(WG * np.exp(-lam * (t1 - x)) * fa(x)))
         Z = mpf(max(scale, 1e-290))
-        method = "tanh-sinh" if a == 0 else "gauss-legendre"  # tanh-sinh copes with t^n at 0
+        # tanh-sinh copes with t^n at 0, also when a split point (mu ~ 1e-92, say) sits just right of 0:
+        # Gauss-Legendre on [a, b] with 0 < a << b converges only like the sqrt(t) cusp allows (3e-12 off)
+        method = "tanh-sinh" if a < b - a else "gauss-legendre"
         val += Z * mp.quad(lambda s: mp.exp(-L * (T1 - s)) * f(s) / Z, [mpf(a), mpf(b)], method=method)
     return val, scale
 
@@ -707,10 +709,29 @@ def test_piecewise_linear_exp_integral_random(s, t0, D, lam):
 
 @settings(deadline=None, max_examples=5, suppress_health_check=[HealthCheck.too_slow])
 @given(bursts.filter(lambda b: b.omega < 100), st.sampled_from([0.0, 0.25, 1.0]), fl(-5, 0.5), st.sampled_from(LAMS))
+# mu = 5e-92 puts a reference split just right of 0, where sqrt(t) is not smooth (the reference was 3.2e-12 off;
+# exp_integral was right to 2e-16 of the closed form t - 2 sqrt(t) + 2 log(1 + sqrt(t)) for a2 = 0)
+@example(s=SaturatingBurst(1.0, 0.0, 0.5, 1.0, 1.0, 5.48050884959202e-92, 0.0), t0=0.0, logD=-1.0, lam=0.0)
 def test_burst_exp_integral_random(s, t0, logD, lam):
     extra = _burst_splits(s)
     piece = min(1.0, 2 * math.pi / s.omega) if s.omega > 0 else None
     assert rel_err(s, t0, t0 + 10.0 ** logD, lam, piece, extra) < 1e-12
+
+
+def test_burst_reference_against_closed_form_near_the_cusp():
+    """r = sqrt(t)/(1 + sqrt(t)) (a1 = h = 1, n = 1/2, a2 = 0) integrates to t - 2 sqrt(t) + 2 log(1 + sqrt(t)):
+    the reference and exp_integral both match it when a split (mu) sits just right of t = 0 or the window starts
+    there."""
+    def F(t):
+        r = mp.sqrt(mpf(t))
+        return mpf(t) - 2 * r + 2 * mp.log(1 + r)
+
+    for mu, t0, t1 in ((5.48050884959202e-92, 0.0, 0.1), (1e-12, 0.0, 1e-3), (0.5, 1e-300, 0.1), (0.0, 0.0, 3.0)):
+        s = SaturatingBurst(1.0, 0.0, 0.5, 1.0, 1.0, mu, 0.0)
+        exact = F(t1) - F(t0)
+        ref, _ = reference(s, t0, t1, 0.0, None, _burst_splits(s))
+        assert abs(ref - exact) <= mpf("1e-25") * exact, (mu, t0, t1)
+        assert abs(mpf(s.exp_integral(t0, t1, 0.0)) - exact) <= 1e-15 * exact, (mu, t0, t1)
 
 
 @HYP

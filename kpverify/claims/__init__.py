@@ -41,17 +41,26 @@ def _load() -> dict[str, Claim]:
 CLAIMS = _load()
 
 
-def get_claims(ids=None) -> list[Claim]:
-    """Claims whose id (or id.variant) is in ``ids``; all when ids is None."""
+def get_claims(ids=None, extra=()) -> list[Claim]:
+    """Claims whose id (or id.variant) is in ``ids``; all when ids is None.
+
+    ``extra``: further claims (e.g. from ``user_file.load_claims_file``), searched with the
+    registered ones; a key both registered and extra is an error.
+    """
+    pool = dict(CLAIMS)
+    for c in extra:
+        if c.key in pool:
+            raise ParameterError("--claims-file", "claims whose keys differ from the registered ones", c.key)
+        pool[c.key] = c
     if not ids:
-        return list(CLAIMS.values())
-    known_ids = {c.id for c in CLAIMS.values()}
+        return list(pool.values())
+    known_ids = {c.id for c in pool.values()}
     out = []
     for i in ids:
-        if i in CLAIMS:
-            out.append(CLAIMS[i])
+        if i in pool:
+            out.append(pool[i])
         elif i in known_ids:
-            out.extend(c for c in CLAIMS.values() if c.id == i)
+            out.extend(c for c in pool.values() if c.id == i)
         else:
             raise ParameterError("--claims", f"claim ids among {sorted(known_ids)}", i)
     return out

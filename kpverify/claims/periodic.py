@@ -219,18 +219,28 @@ _CACHE_SIZE = 256
 
 def iterate_poincare(op, r, K: float, x0, n_max: int = N_MAX, m_max: int = M_MAX,
                      t_horizon: float = T_MAX_HORIZON) -> Iteration:
-    """``_iterate_poincare`` memoised on its inputs (Hypothesis replays draws while shrinking)."""
+    """``_iterate_poincare`` memoised on its inputs (Hypothesis replays draws while shrinking).
+
+    A hit charges the work units the computation cost (``kpverify.work``), so that search budgets,
+    and hence verdicts, do not depend on what earlier searches in the process left in the cache.
+    """
     import json
+
+    from ..work import WorkMeter, charge
 
     s0 = x0[1] if x0[1] is not None else 0.0
     key = json.dumps([op.to_dict(), r.to_dict(), float(K), _jsonable_state((x0[0], s0)), x0[1] is None,
                       n_max, m_max, t_horizon], sort_keys=True)
-    hit = _ITERATION_CACHE.get(key)
-    if hit is None:
+    cached = _ITERATION_CACHE.get(key)
+    if cached is not None:
+        hit, units = cached
+        charge(units)
+        return hit
+    with WorkMeter() as meter:
         hit = _iterate_poincare(op, r, K, x0, n_max, m_max, t_horizon)
-        if len(_ITERATION_CACHE) >= _CACHE_SIZE:
-            _ITERATION_CACHE.pop(next(iter(_ITERATION_CACHE)))
-        _ITERATION_CACHE[key] = hit
+    if len(_ITERATION_CACHE) >= _CACHE_SIZE:
+        _ITERATION_CACHE.pop(next(iter(_ITERATION_CACHE)))
+    _ITERATION_CACHE[key] = (hit, meter.units)
     return hit
 
 

@@ -55,10 +55,10 @@ class MSMAModel(ParallelPlays):
         lowers = finite_array("lowers", lowers, min_len=1)
         if np.any(widths <= 0):
             i = int(np.flatnonzero(widths <= 0)[0])
-            raise ParameterError("widths", "widths > 0", f"widths[{i}]={widths[i]!r}")
+            raise ParameterError("widths", "widths > 0", f"widths[{i}]={float(widths[i])!r}")
         if np.any(slopes <= 0):
             i = int(np.flatnonzero(slopes <= 0)[0])
-            raise ParameterError("slopes", "slopes > 0", f"slopes[{i}]={slopes[i]!r}")
+            raise ParameterError("slopes", "slopes > 0", f"slopes[{i}]={float(slopes[i])!r}")
         if not (widths.shape == slopes.shape == lowers.shape):
             raise ParameterError(
                 "slopes", f"as many slopes and lowers as widths ({widths.size})", f"{slopes.size} slopes, {lowers.size} lowers"

@@ -51,7 +51,7 @@ class ParallelPlays(HysteresisOperator):
             raise ParameterError("weights", f"{m} weights (one per element)", f"shape {weights.shape}")
         if np.any(weights < 0):
             i = int(np.flatnonzero(weights < 0)[0])
-            raise ParameterError("weights", "weights >= 0", f"weights[{i}]={weights[i]!r}")
+            raise ParameterError("weights", "weights >= 0", f"weights[{i}]={float(weights[i])!r}")
         self.elements = list(elements)
         self.weights = weights
         self.linear_slope = finite_float("linear_slope", linear_slope, nonnegative=True)
@@ -300,7 +300,7 @@ class PrandtlIshlinskii(ParallelPlays):
         widths = finite_array("widths", widths, min_len=1)
         if np.any(widths <= 0):
             i = int(np.flatnonzero(widths <= 0)[0])
-            raise ParameterError("widths", "widths > 0", f"widths[{i}]={widths[i]!r}")
+            raise ParameterError("widths", "widths > 0", f"widths[{i}]={float(widths[i])!r}")
         weights_arr = finite_array("weights", weights, ndim=None)
         if weights_arr.shape != widths.shape:
             raise ParameterError("weights", f"{widths.size} weights (one per width)", f"shape {weights_arr.shape}")
@@ -388,8 +388,11 @@ class KPOperator(ParallelPlays):
     [s_min, s_max], the hysterons are all pairs (s1, s2) = (g_i, g_j), i < j, in
     lexicographic order -- n (n - 1) / 2 of them (``grid``).  ``weights``: None
     (uniform 1/N, output range [-1, 1]), N values in that order, or an (n, n)
-    array whose strictly upper triangle is used.  Weights >= 0.
+    array whose strictly upper triangle is used.  Weights >= 0.  At most ``MAX_NODES`` nodes.
     """
+
+    #: n (n - 1) / 2 hysterons are built, one Python object each: 500 nodes is ~125 000 of them.
+    MAX_NODES = 500
 
     def __init__(self, s_min: float, s_max: float, n: int, a: float, weights=None, *, strict: bool = False):
         self.s_min = finite_float("s_min", s_min)
@@ -400,6 +403,8 @@ class KPOperator(ParallelPlays):
             raise ParameterTypeError("n", "an integer number of grid nodes", n)
         if n < 2:
             raise ParameterError("n", "at least 2 grid nodes", n)
+        if n > self.MAX_NODES:
+            raise ParameterError("n", f"at most {self.MAX_NODES} grid nodes (n (n - 1) / 2 hysterons)", n)
         self.n = int(n)
         self.a = finite_float("a", a, positive=True)
         nodes = np.linspace(self.s_min, self.s_max, self.n)

@@ -16,6 +16,10 @@ from ..errors import ParameterError
 from .solution import Solution
 
 
+#: The most steps one Euler solve takes (a few minutes of the Python loop: ~1.5 s per 1e6 steps).
+MAX_STEPS = 100_000_000
+
+
 def scalar_curve(curve):
     """A fast Python float -> float evaluator of a curve (bisect for piecewise-linear ones)."""
     if not isinstance(curve, PiecewiseLinear):
@@ -79,7 +83,10 @@ def solve_euler(op, r, K: float, u0: float, state0, t_end: float, dt: float, *, 
     L = op.lipschitz
     if K * L * dt >= 2 and not allow_unstable:
         raise ParameterError("dt", f"a step with K*L*dt < 2 for stability (K*L = {K * L:.6g}, so dt < {2 / (K * L):.6g})", dt)
-    n = int(math.ceil(t_end / dt - 1e-9))
+    n = int(math.ceil(min(t_end / dt, 1e300) - 1e-9))
+    if n > MAX_STEPS:
+        raise ParameterError("dt", f"a step with t_end/dt <= {MAX_STEPS:.0e} (t_end = {t_end:g}, so dt >= "
+                             f"{t_end / MAX_STEPS:.6g})", dt)
     every = store_every or max(1, n // 200_000)
     adv, outp, final = _stepper(op)
     state = op.initial_state(u0, state0)

@@ -8,6 +8,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..validation import finite_array
+from ..work import DENSE_POINT, charge
 
 
 @dataclass(frozen=True)
@@ -60,6 +61,7 @@ class Solution:
         times = finite_array("times", np.atleast_1d(np.asarray(times, dtype=float)))
         if times.size and (times.min() < self.t[0] - 1e-12 or times.max() > self.t[-1] * (1 + 1e-12) + 1e-12):
             raise ParameterError("times", f"values in [{self.t[0]}, {self.t[-1]}]", f"[{times.min()}, {times.max()}]")
+        charge(DENSE_POINT * times.size)
         return self._dense(np.clip(times, self.t[0], self.t[-1]))
 
     def error_at(self, r, times) -> np.ndarray:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import finite_float
+from ..work import EULER_STEP, REFERENCE_EVAL, charge
 from .euler import solve_euler
 from .reference import ReferenceSolver
 from .solution import Solution
@@ -40,12 +41,16 @@ def solve(op, r, *, K: float, u0: float, w0=None, t_end: float, method: str = "r
     t_end = finite_float("t_end", t_end, positive=True)
     if method not in METHODS:
         raise ParameterError("method", f"one of {METHODS}", method)
+    r.validate_until(t_end)  # a CallableSignal's declarations are checked up to the horizon
     if method == "euler":
         dt = finite_float("dt", dt, positive=True)
-        return solve_euler(op, r, K, u0, w0, t_end, dt, allow_unstable=allow_unstable)
+        sol = solve_euler(op, r, K, u0, w0, t_end, dt, allow_unstable=allow_unstable)
+        charge(EULER_STEP * sol.nfev)
+        return sol
     if error_estimate not in ("budget", "sensitivity"):
         raise ParameterError("error_estimate", "'budget' or 'sensitivity'", error_estimate)
     sol = ReferenceSolver(op, r, K).run(u0, w0, t_end)
+    charge(REFERENCE_EVAL * sol.nfev)
     if error_estimate == "sensitivity":
         sol.error_estimate *= amplification(op, r, K, u0, w0, t_end, sol)
     return sol
@@ -59,6 +64,7 @@ def amplification(op, r, K, u0, w0, t_end, sol) -> float:
     state = op.initial_state(u0, w0)
     w_pert = None if w0 is None else np.asarray(state, dtype=float) + delta * 0.5
     pert = ReferenceSolver(op, r, K).run(u0 + delta, w_pert if w_pert is None or w_pert.ndim else float(w_pert), t_end)
+    charge(REFERENCE_EVAL * pert.nfev)
     grid = np.union1d(sol.t, np.linspace(0.0, t_end, 501))
     u1, w1 = sol.at(grid)
     u2, w2 = pert.at(grid)

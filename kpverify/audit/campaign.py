@@ -1,0 +1,196 @@
+"""``run_audit``: run the claims, and keep the report on disk current while they run.
+
+The report is rewritten (atomically) when the audit starts, after every claim that
+finishes and when it ends, so that an interruption -- Ctrl-C, SIGTERM, a crash, even
+SIGKILL -- leaves a valid ``audit.json``/``audit.md`` marking the claims not yet run
+as ``unfinished``, with every counterexample found so far saved beside it.
+``run_audit(..., resume=load_resume(DIR))`` reuses the finished claims and runs the rest;
+the result is the report an uninterrupted audit would have written (timings aside).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .. import engine
+from ..errors import ParameterError
+from ..io import write_json_atomic, write_text_atomic
+from ..replay import to_jsonable
+from ..report import ReportEntry, render_audit, text_table
+from .artifacts import replay_command, write_counterexample
+from .document import Finished, ResumeState, build_doc, claim_entry, unfinished_result
+from .progress import Progress
+from .running import claim_seed, run_claims
+
+#: Profiles offered on the command line (``engine.PROFILES`` may hold more, e.g. in tests).
+PUBLIC_PROFILES = ("quick", "default", "thorough")
+
+
+def profile_settings(profile: str) -> dict:
+    if profile not in engine.PROFILES:
+        shown = [p for p in PUBLIC_PROFILES if p in engine.PROFILES] or sorted(engine.PROFILES)
+        raise ParameterError("--profile", f"one of {shown}", profile)
+    return dict(engine.PROFILES[profile])
+
+
+def check_out_dir(out, param: str = "--out") -> Path:
+    """Create ``out`` (and its counterexamples folder) and check that it takes files."""
+    p = Path(out)
+    if p.exists() and not p.is_dir():
+        raise ParameterError(param, "a folder", f"{p} (not a folder)")
+    try:
+        (p / "counterexamples").mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".kpverify-write-test.", dir=p)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as exc:
+        raise ParameterError(param, "a writable folder", f"{p} ({exc.strerror or exc})") from None
+    return p
+
+
+def check_workers(workers) -> int:
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ParameterError("--workers", "an integer >= 1", workers)
+    return workers
+
+
+@dataclass
+class AuditOutcome:
+    doc: dict
+    entries: list
+    out: Path
+    elapsed: float
+    paths: dict = field(default_factory=dict)
+
+    @property
+    def refuted(self) -> int:
+        return sum(1 for c in self.doc["claims"] if c["verdict"] == "refuted")
+
+    @property
+    def inconclusive(self) -> int:
+        return sum(1 for c in self.doc["claims"] if c["verdict"] == "inconclusive")
+
+    def table(self) -> str:
+        return text_table(self.entries)
+
+
+class _Report:
+    """The report of one audit, rewritten on disk as claims finish."""
+
+    def __init__(self, claims, out_dir: Path, label: str, *, profile, settings, seed, claims_file, run: dict):
+        from .. import __version__
+
+        self.claims, self.out, self.label = claims, out_dir, label
+        self.profile, self.settings, self.seed, self.claims_file = profile, settings, seed, claims_file
+        self.version = __version__
+        self.run = run
+        self.finished: dict[str, Finished] = {}
+        self.started_utc = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+        self.start = time.perf_counter()
+        self.earlier_seconds = 0.0  # wall time of the interrupted run(s) this one resumes
+
+    def add(self, claim, fin: Finished) -> None:
+        if fin.replay_command is None and fin.run.result.counterexample and fin.files.get("json"):
+            fin.replay_command = replay_command(self.label, fin.files["json"])
+        if fin.entry is None:
+            fin.entry = claim_entry(fin.run, claim, seed=self.seed, files=fin.files, notes=fin.notes)
+        self.finished[claim.key] = fin
+
+    def entries(self) -> list[ReportEntry]:
+        out = []
+        for c in self.claims:
+            fin = self.finished.get(c.key)
+            if fin is None:
+                out.append(ReportEntry(unfinished_result(c), c.describe(), seed=claim_seed(self.seed, c.key)))
+                continue
+            out.append(ReportEntry(fin.run.result, c.describe(), files=fin.files, replay_command=fin.replay_command,
+                                   error=fin.run.error, notes=fin.notes, seed=claim_seed(self.seed, c.key),
+                                   warnings=fin.run.warnings))
+        return out
+
+    def write(self, *, interrupted: str | None = None) -> tuple[dict, list, dict]:
+        elapsed = time.perf_counter() - self.start
+        runs = [f.run for f in self.finished.values()]
+        cpu = sum(r.cpu_seconds for r in runs if r.cpu_seconds == r.cpu_seconds)
+        timing = {"started_utc": self.started_utc, "total_seconds": round(elapsed + self.earlier_seconds, 3),
+                  "claims_cpu_seconds": round(cpu, 3)}
+        run = dict(self.run, interrupted=interrupted)
+        doc = build_doc(self.claims, self.finished, profile=self.profile, settings=self.settings, seed=self.seed,
+                        claims_file=self.claims_file, run=run, timing=timing, version=self.version)
+        entries = self.entries()
+        records = {k: to_jsonable(f.run.result.counterexample) for k, f in self.finished.items()
+                   if f.run.result.counterexample}
+        meta = {"kpverify_version": self.version, "profile": self.profile, "profile_settings": self.settings,
+                "seed": self.seed, "elapsed_seconds": elapsed + self.earlier_seconds,
+                "workers": self.run.get("workers", 1), "records": records, "status": doc["status"],
+                "interrupted": interrupted, "claims_file": self.claims_file}
+        paths = {"md": write_text_atomic(self.out / "audit.md", render_audit(entries, meta=meta)),
+                 "json": write_json_atomic(self.out / "audit.json", to_jsonable(doc))}
+        return doc, entries, paths
+
+
+def _interruption(exc: BaseException) -> str:
+    if isinstance(exc, KeyboardInterrupt):
+        return "interrupted (SIGINT or SIGTERM)"
+    return f"stopped by an error: {type(exc).__name__}: {(str(exc).splitlines() or [''])[0][:200]}"
+
+
+def run_audit(claims, *, profile: str = "default", seed: int = 0, out="reports", workers: int = 1,
+              progress: Progress | None = None, out_label: str | None = None, scheduler: str | None = None,
+              executor: str = "auto", claims_file=None, resume: ResumeState | None = None) -> AuditOutcome:
+    """Run ``claims`` with an engine profile and write the report into ``out`` (see the module docstring).
+
+    ``workers``/``scheduler``/``executor``: where the claims run (``kpverify.executors.make_executor``).
+    ``claims_file``: recorded in audit.json so that ``--resume`` can load the user's claims again.
+    """
+    settings = profile_settings(profile)
+    check_workers(workers)
+    claims = list({c.key: c for c in claims}.values())
+    out_dir = check_out_dir(out)
+    label = out_label if out_label is not None else str(out)
+    by_key = {c.key: c for c in claims}
+    report = _Report(claims, out_dir, label, profile=profile, settings=settings, seed=seed, claims_file=claims_file,
+                     run={"workers": workers, "scheduler": scheduler, "out": label, "resumed": resume is not None})
+    if progress is not None:
+        progress.total = len(claims)
+    if resume is not None:
+        report.earlier_seconds = float((resume.doc.get("timing") or {}).get("total_seconds") or 0.0)
+        for key, fin in resume.finished.items():
+            if key in by_key:
+                report.add(by_key[key], fin)
+    pending = [c for c in claims if c.key not in report.finished]
+    if progress is not None:
+        what = f"{len(pending)} of {len(claims)} claims to run (resuming)" if resume is not None else f"{len(claims)} claims"
+        progress.message(f"kpverify audit: {what}, profile {profile}, seed {seed}, "
+                         f"{workers} worker{'s' if workers > 1 else ''} -> {out_dir}")
+        for c in claims:
+            if c.key in report.finished:
+                fin = report.finished[c.key]
+                progress.finished(c.key, fin.run.result, fin.run.error, resumed=True)
+    report.write()
+
+    def on_result(key, run):  # written as each claim finishes, while the workers go on
+        files, notes, cmd = {}, [], None
+        if run.result.counterexample:
+            if progress is not None:
+                progress.message(f"  writing the counterexample of {key}")
+            files, notes, cmd = write_counterexample(out_dir, label, by_key[key], run.result)
+        report.add(by_key[key], Finished(run, files, notes, cmd))
+        report.write()
+
+    try:
+        run_claims(pending, settings, seed, workers=workers, scheduler=scheduler, executor=executor,
+                   progress=progress, on_result=on_result)
+    except BaseException as exc:
+        if progress is not None:
+            progress.close()
+        report.write(interrupted=_interruption(exc))
+        raise
+    if progress is not None:
+        progress.close()
+    doc, entries, paths = report.write()
+    return AuditOutcome(doc, entries, out_dir, time.perf_counter() - report.start, paths)

@@ -1,0 +1,193 @@
+"""``audit.json``: building it from claim runs, and reading it back to resume an audit.
+
+Layout (schema ``kpverify.audit`` version 2): run settings that change results at the top
+(profile, its settings, seed, the user's claims file), ``status`` ``complete`` or
+``partial``, ``summary`` counts, one entry per claim in audit order -- a finished claim's
+verdict and evidence, or ``{"verdict": "unfinished"}`` for one not run yet -- then ``run``
+(workers, executor, output label, interruption) and ``timing``: the two keys that
+``strip_timing`` drops, so that two audits with the same seed and profile compare equal.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .. import engine
+from ..errors import ParameterError
+from ..io import load_json
+from ..replay import to_jsonable
+from .running import ClaimRun, claim_seed
+
+AUDIT_SCHEMA = "kpverify.audit"
+AUDIT_SCHEMA_VERSION = 2
+#: Keys of audit.json (top level and per claim) that hold timings or run settings, not results.
+NON_RESULT_KEYS = ("timing", "run")
+VERDICTS = ("holds", "refuted", "inconclusive", "unfinished")
+
+
+def strip_timing(doc: dict) -> dict:
+    """``audit.json`` without timings and run settings (what a determinism check compares)."""
+    out = {k: v for k, v in doc.items() if k not in NON_RESULT_KEYS}
+    out["claims"] = [{k: v for k, v in c.items() if k not in NON_RESULT_KEYS} for c in doc.get("claims", [])]
+    return out
+
+
+@dataclass
+class Finished:
+    """A claim that has run: its ``ClaimRun``, its counterexample files and notes, its audit.json entry."""
+
+    run: ClaimRun
+    files: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+    replay_command: str | None = None
+    entry: dict | None = None
+
+
+def claim_entry(run: ClaimRun, claim, *, seed: int, files: dict, notes: list) -> dict:
+    """One element of audit.json's ``claims`` for a finished claim."""
+    result, error, cpu = run.result, run.error, run.cpu_seconds
+    cx = to_jsonable(result.counterexample) if result.counterexample else None
+    ev = (cx or {}).get("evaluation")
+    return {
+        "id": result.id,
+        "variant": result.variant,
+        "key": result.key,
+        "verdict": result.verdict,
+        "cases": result.cases,
+        "decided": result.decided,
+        "within_error": result.within_error,
+        "max_margin_ratio": to_jsonable(engine._json_float(result.max_margin_ratio)),
+        "work_units": to_jsonable(round(float(result.work_units), 1)),
+        "reason": result.reason,
+        "seed": claim_seed(seed, result.key),
+        "paper_ref": getattr(claim, "paper_ref", ""),
+        "quantity": getattr(claim, "quantity", ""),
+        "bound": getattr(claim, "bound", ""),
+        "undecided_reasons": dict(sorted(result.undecided_reasons.items())),
+        "coverage": dict(sorted(result.coverage.items())),
+        "counterexample": files.get("json"),
+        "certified": bool(cx["certificate"]["certified"]) if cx and cx.get("certificate") else None,
+        "files": files,
+        "evaluation": ev,
+        "notes": notes,
+        "error": error,
+        "warnings": run.warnings,
+        "timing": {"elapsed_seconds": round(float(result.elapsed), 3),
+                   "cpu_seconds": round(cpu, 3) if math.isfinite(cpu) else None},
+    }
+
+
+def unfinished_entry(claim, *, seed: int) -> dict:
+    """The audit.json entry of a claim that has not run (yet)."""
+    return {"id": claim.id, "variant": claim.variant, "key": claim.key, "verdict": "unfinished",
+            "seed": claim_seed(seed, claim.key), "paper_ref": getattr(claim, "paper_ref", "")}
+
+
+def unfinished_result(claim) -> engine.ClaimResult:
+    return engine.ClaimResult(claim.key, claim.id, claim.variant, "unfinished", 0, 0, math.nan,
+                              reason="not run yet: the audit was interrupted; `kpverify audit --resume DIR` "
+                                     "runs it")
+
+
+def build_doc(claims, finished: dict, *, profile: str, settings: dict, seed: int, claims_file, run: dict,
+              timing: dict, version: str) -> dict:
+    """The whole audit.json for ``claims`` (in order) of which ``finished`` (key -> Finished) have run."""
+    entries = [finished[c.key].entry if c.key in finished else unfinished_entry(c, seed=seed) for c in claims]
+    counts = {v: sum(1 for e in entries if e["verdict"] == v) for v in VERDICTS}
+    return {
+        "schema": AUDIT_SCHEMA,
+        "schema_version": AUDIT_SCHEMA_VERSION,
+        "kpverify_version": version,
+        "profile": profile,
+        "profile_settings": to_jsonable(settings),
+        "seed": int(seed),
+        "claims_file": None if claims_file is None else str(claims_file),
+        "status": "complete" if counts["unfinished"] == 0 else "partial",
+        "summary": counts,
+        "claims": entries,
+        "run": run,
+        "timing": timing,
+    }
+
+
+# --------------------------------------------------------------------------- resuming
+
+
+def _float(x) -> float:
+    if x is None:
+        return math.nan
+    if x == "inf":
+        return math.inf
+    if x == "-inf":
+        return -math.inf
+    return float(x)
+
+
+@dataclass
+class ResumeState:
+    """What ``kpverify audit --resume DIR`` takes from DIR/audit.json."""
+
+    out: Path
+    doc: dict
+    profile: str
+    seed: int
+    keys: list
+    claims_file: str | None
+    finished: dict  # key -> Finished (only claims whose files are all present)
+
+
+def load_resume(out, *, version: str) -> ResumeState:
+    """Read ``out``/audit.json of an earlier (possibly interrupted) audit; errors name ``--resume``."""
+    p = Path(out)
+    if not p.is_dir():
+        raise ParameterError("--resume", "a folder written by kpverify audit", f"{p} (no such folder)")
+    path = p / "audit.json"
+    if not path.is_file():
+        raise ParameterError("--resume", "a folder holding the audit.json of an earlier audit", f"{p} (no audit.json)")
+    doc = load_json(path, "--resume")
+    if not isinstance(doc, dict) or doc.get("schema") != AUDIT_SCHEMA:
+        raise ParameterError("--resume", f"an audit.json with schema {AUDIT_SCHEMA!r}", str(path))
+    if doc.get("schema_version") != AUDIT_SCHEMA_VERSION:
+        raise ParameterError("--resume", f"an audit.json of schema version {AUDIT_SCHEMA_VERSION}",
+                             f"{path} (version {doc.get('schema_version')!r})")
+    if doc.get("kpverify_version") != version:
+        raise ParameterError("--resume", f"an audit written by kpverify {version} (results of another version "
+                             "would be mixed in)", f"{path} (kpverify {doc.get('kpverify_version')!r})")
+    entries = doc.get("claims")
+    if not isinstance(entries, list) or not all(isinstance(e, dict) and isinstance(e.get("key"), str)
+                                                for e in entries):
+        raise ParameterError("--resume", "an audit.json whose claims are a list of entries with keys", str(path))
+    if not isinstance(doc.get("profile"), str) or not isinstance(doc.get("seed"), int):
+        raise ParameterError("--resume", "an audit.json naming its profile and seed", str(path))
+    finished = {}
+    for e in entries:
+        if e.get("verdict") == "unfinished":
+            continue
+        try:
+            fin = _finished_from_entry(p, e)
+        except (KeyError, TypeError, ValueError):
+            continue  # an entry we cannot trust is run again
+        if fin is not None:
+            finished[e["key"]] = fin
+    return ResumeState(p, doc, doc["profile"], doc["seed"], [e["key"] for e in entries], doc.get("claims_file"),
+                       finished)
+
+
+def _finished_from_entry(out: Path, e: dict) -> Finished | None:
+    files = dict(e.get("files") or {})
+    if any(not (out / rel).is_file() for rel in files.values()):
+        return None  # a counterexample file is missing: run the claim again
+    record = load_json(out / files["json"], "--resume") if files.get("json") else None
+    timing = e.get("timing") or {}
+    result = engine.ClaimResult(
+        key=e["key"], id=e["id"], variant=e["variant"], verdict=e["verdict"], cases=int(e["cases"]),
+        decided=int(e["decided"]), max_margin_ratio=_float(e["max_margin_ratio"]), reason=e["reason"],
+        coverage=dict(e["coverage"]), undecided_reasons=dict(e["undecided_reasons"]),
+        within_error=int(e["within_error"]), counterexample=record,
+        elapsed=float(timing.get("elapsed_seconds") or 0.0), work_units=float(e.get("work_units") or 0.0),
+    )
+    cpu = timing.get("cpu_seconds")
+    run = ClaimRun(result, e.get("error"), math.nan if cpu is None else float(cpu), dict(e.get("warnings") or {}))
+    return Finished(run, files, list(e.get("notes") or []), None, e)

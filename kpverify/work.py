@@ -1,0 +1,50 @@
+"""A deterministic meter of solver work, for search budgets that do not depend on the machine.
+
+A time budget makes the number of cases a search tries -- and so possibly its
+verdict -- depend on how loaded the machine is.  The engine instead budgets
+*work units*, charged by the solvers while a ``WorkMeter`` is active:
+
+* reference solver: 1 unit per evaluation of a closed-form piece (``Solution.nfev``);
+* dense output: 0.3 units per time point (``Solution.at``);
+* forward Euler: 0.2 units per step.
+
+The weights are the measured relative costs (about 45 us, 14 us and 9 us on the
+machine the profiles were calibrated on), so a unit is roughly 45 us of CPU; the
+count itself is exact and the same on every machine and in every process.
+"""
+
+from __future__ import annotations
+
+import contextvars
+
+REFERENCE_EVAL = 1.0
+DENSE_POINT = 0.3
+EULER_STEP = 0.2
+
+_ACTIVE: contextvars.ContextVar["WorkMeter | None"] = contextvars.ContextVar("kpverify_work", default=None)
+
+
+def charge(units: float) -> None:
+    """Add ``units`` to the active meter (no-op outside one)."""
+    meter = _ACTIVE.get()
+    if meter is not None:
+        meter.units += units
+
+
+class WorkMeter:
+    """Context manager counting the work units charged while it is active (nested meters both count)."""
+
+    def __init__(self):
+        self.units = 0.0
+        self._parent = None
+
+    def __enter__(self):
+        self._parent = _ACTIVE.get()
+        self._token = _ACTIVE.set(self)
+        return self
+
+    def __exit__(self, *exc):
+        _ACTIVE.reset(self._token)
+        if self._parent is not None:
+            self._parent.units += self.units
+        return False

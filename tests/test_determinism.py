@@ -1,0 +1,126 @@
+"""Determinism: the same seed and profile give the same audit.json (timings aside) and the same
+counterexample files, serially, on the fork pool and on a dask.distributed LocalCluster.
+
+The profiles budget solver *work units* (``kpverify.work``), not seconds, so load and worker count
+cannot change how many cases a claim gets; Hypothesis's local-constant pool is kept empty during a
+search (``engine._without_local_constants``) so what a process imported before does not matter either.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from jsondiff import json_diff
+from kpverify.audit import strip_timing
+from kpverify.cli import main
+
+KEYS = ["constant-input-limit.as-stated", "convergent-input-proof-interval.as-stated",
+        "periodic-existence.repaired", "lipschitz-estimate.as-stated"]
+USER_CLAIMS = '''
+import numpy as np
+from hypothesis import strategies as st
+from kpverify import MSMAModel, strategies as S
+from kpverify.claims.base import Claim, Evaluation
+from kpverify.claims.common import solve_case, trajectory
+from kpverify.scenario import Scenario
+
+LIMIT = 0.5  # a module constant: shipped to dask workers with the class (pickled by value)
+
+
+class SmallError(Claim):
+    """Conjecture (false): for the MSMA-like model and a sine input, max|e| <= LIMIT * Lip(r) / K."""
+    id, variant = "user-small-error", "as-stated"
+    statement = "max_t |e(t)| <= 0.5 Lip(r)/K"
+    quantity, bound = "max |e|", "0.5 Lip(r)/K"
+
+    def cases(self):
+        return st.builds(lambda K, r: Scenario.make(MSMAModel(), r, K=K, u0=0.0, t_end=2.0),
+                         S.gains(1.0, 100.0), S.sines(0.1, 2.1, 0.1, 10.0))
+
+    def evaluate(self, case, method="reference"):
+        sol = solve_case(case, 0, method)
+        _, r = case.build()
+        t, u, w = trajectory(sol)
+        e = np.abs(r(t) - w)
+        return Evaluation(float(e.max()), LIMIT * r.lipschitz / case.K, error_estimate=sol.error_estimate)
+'''
+
+
+def _audit(out: Path, *extra) -> dict:
+    rc = main(["audit", "--profile", "quick", "--seed", "11", "--out", str(out), *extra])
+    assert rc == 0
+    return json.loads((out / "audit.json").read_text())
+
+
+def _same_files(a: Path, b: Path):
+    names = sorted(p.name for p in (a / "counterexamples").iterdir())
+    assert names == sorted(p.name for p in (b / "counterexamples").iterdir())
+    assert any(n.endswith(".json") for n in names)
+    rerun = shutil.which("rerun") or str(Path(sys.executable).parent / "rerun")
+    for n in names:
+        fa, fb = a / "counterexamples" / n, b / "counterexamples" / n
+        if n.endswith(".rrd"):
+            # rerun-sdk 0.41 stamps row ids with the clock: same data, not the same bytes (docs/recordings.md)
+            res = subprocess.run([rerun, "rrd", "compare", "--unordered", str(fa), str(fb)], capture_output=True,
+                                 text=True, timeout=120)
+            assert res.returncode == 0, (n, res.stdout[-2000:], res.stderr[-2000:])
+        else:
+            assert fa.read_bytes() == fb.read_bytes(), n
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory):
+    out = tmp_path_factory.mktemp("serial")
+    return out, _audit(out, "--claims", *KEYS)
+
+
+def test_serial_runs_repeat_exactly(serial, tmp_path):
+    out, doc = serial
+    again = _audit(tmp_path, "--claims", *KEYS)
+    assert strip_timing(again) == strip_timing(doc), json_diff(strip_timing(again), strip_timing(doc))[:5]
+    _same_files(tmp_path, out)
+    assert [c["verdict"] for c in doc["claims"]].count("refuted") >= 2  # the comparison covers counterexamples
+
+
+def test_fork_pool_gives_the_serial_result(serial, tmp_path):
+    out, doc = serial
+    got = _audit(tmp_path, "--claims", *KEYS, "--workers", "2", "--executor", "processes")
+    assert got["run"]["workers"] == 2
+    assert strip_timing(got) == strip_timing(doc), json_diff(strip_timing(got), strip_timing(doc))[:5]
+    _same_files(tmp_path, out)
+
+
+def test_dask_local_cluster_gives_the_serial_result(serial, tmp_path):
+    pytest.importorskip("distributed")
+    out, doc = serial
+    got = _audit(tmp_path, "--claims", *KEYS, "--workers", "2", "--executor", "dask")
+    assert strip_timing(got) == strip_timing(doc), json_diff(strip_timing(got), strip_timing(doc))[:5]
+    _same_files(tmp_path, out)
+
+
+def test_user_claims_file_runs_identically_on_dask(tmp_path):
+    pytest.importorskip("distributed")
+    f = tmp_path / "my_claims.py"
+    f.write_text(USER_CLAIMS)
+    a = _audit(tmp_path / "a", "--claims-file", str(f), "--claims", "user-small-error")
+    b = _audit(tmp_path / "b", "--claims-file", str(f), "--claims", "user-small-error", "--workers", "2",
+               "--executor", "dask")
+    assert [c["key"] for c in a["claims"]] == ["user-small-error.as-stated"]
+    assert a["claims"][0]["verdict"] == "refuted" and a["claims_file"] == str(f)
+    assert strip_timing(a) == strip_timing(b), json_diff(strip_timing(a), strip_timing(b))[:5]
+    _same_files(tmp_path / "a", tmp_path / "b")
+
+
+def test_work_units_are_recorded_and_bound_the_search(serial):
+    _, doc = serial
+    budget = doc["profile_settings"]["work_budget"]
+    for c in doc["claims"]:
+        assert c["work_units"] >= 0
+        if "work budget" in c["reason"]:  # stopped by the budget: spent it (by at most one case's work)
+            assert c["work_units"] > budget
