@@ -30,7 +30,7 @@ from .work import WorkMeter
 #: verdicts and counterexamples on every machine, under any load and with any number of workers.
 PROFILES = {
     "quick": {"max_examples": 30, "work_budget": 15_000},
-    "default": {"max_examples": 300, "work_budget": 150_000},
+    "default": {"max_examples": 300, "work_budget": 300_000},
     "thorough": {"max_examples": 3000, "work_budget": 15_000_000},
 }
 

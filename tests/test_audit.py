@@ -334,7 +334,7 @@ def test_violation_series_hook(audit):
 
 
 class _Broken(Claim):
-    """Evaluates one case, then raises (a first-call error the engine reports as 'drew no valid case')."""
+    """Evaluates one case, then raises."""
 
     id = "broken"
     variant = "as-stated"
@@ -491,3 +491,36 @@ def test_operator_level_case_plot_and_recording(tmp_path):
     assert [c.name for c in view.curves] == ["gamma_l", "gamma_r"]
     assert plot_view(tmp_path / "op.png", view, title="operator case").read_bytes()[:4] == b"\x89PNG"
     assert write_view_recording(tmp_path / "op.rrd", view, "# operator case").is_file()
+
+
+class _BrokenAtOnce(_Broken):
+    """Raises on its very first evaluation: a real error, not 'the search drew no valid case'."""
+
+    id = "broken-at-once"
+
+    def evaluate(self, case, method="reference"):
+        raise ValueError("boom at once")
+
+
+def test_a_claim_raising_on_its_first_case_is_an_error_not_an_empty_search(tiny, tmp_path):
+    with pytest.raises(ValueError, match="boom at once"):
+        engine.run_claim(_BrokenAtOnce(), max_examples=4, seed=0)
+    outcome = run_audit([_BrokenAtOnce()], profile=tiny, seed=0, out=tmp_path)
+    (c,) = outcome.doc["claims"]
+    assert c["verdict"] == "inconclusive" and "ValueError: boom at once" in c["error"]
+    assert "drew no valid case" not in c["reason"]
+
+
+def test_target_ignores_ratios_within_the_error_estimate(monkeypatch):
+    """In an equality case the margin ratio above 1 is rounding noise: target() must not climb on it."""
+    seen = []
+    monkeypatch.setattr(engine, "target", lambda value, label="": seen.append(value))
+
+    class _Equality(_Broken):
+        id = "equality"
+
+        def evaluate(self, case, method="reference"):
+            return Evaluation(1.0 + 1e-13, 1.0, error_estimate=1e-12)
+
+    engine.run_claim(_Equality(), max_examples=5, seed=0)
+    assert seen and all(v == 1.0 for v in seen)
