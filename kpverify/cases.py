@@ -11,7 +11,7 @@ import numpy as np
 
 from .errors import KpverifyError, ParameterError, ParameterTypeError, renamed
 from .scenario import Scenario
-from .validation import finite_array, finite_float
+from .validation import finite_array
 
 
 @dataclass

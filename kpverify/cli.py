@@ -154,7 +154,9 @@ def cmd_sweep(args) -> int:
     check_workers(args.workers)
     check_scheduler(args.scheduler)
     out = check_out_dir(args.out)  # bad inputs fail before a cluster starts
-    with make_executor(args.workers, args.scheduler, kind=args.executor) as ex:
+    from .interrupts import catch_interrupts
+
+    with catch_interrupts(), make_executor(args.workers, args.scheduler, kind=args.executor) as ex:  # SIGTERM = Ctrl-C
         print(f"kpverify sweep: {grid.size} point{'s' if grid.size != 1 else ''} ({grid.describe()}) on "
               f"{ex.description}", file=sys.stderr)
         result = run_sweep(grid, executor=ex, periods=settings["periods"], max_periods=settings["max_periods"],

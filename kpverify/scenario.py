@@ -8,7 +8,6 @@ JSON schema: ``kpverify/schemas/scenario.schema.json`` (``SCHEMA_VERSION``).
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 

@@ -124,3 +124,15 @@ def test_work_units_are_recorded_and_bound_the_search(serial):
         assert c["work_units"] >= 0
         if "work budget" in c["reason"]:  # stopped by the budget: spent it (by at most one case's work)
             assert c["work_units"] > budget
+
+
+def test_audit_on_a_scheduler_address_gives_the_serial_result(serial, tmp_path):
+    """``--scheduler ADDRESS``: a LocalCluster started here on loopback stands for a remote cluster."""
+    distributed = pytest.importorskip("distributed")
+    out, doc = serial
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        got = _audit(tmp_path, "--claims", *KEYS, "--scheduler", cluster.scheduler_address)
+    assert got["run"]["scheduler"] == cluster.scheduler_address
+    assert strip_timing(got) == strip_timing(doc), json_diff(strip_timing(got), strip_timing(doc))[:5]
+    _same_files(tmp_path, out)

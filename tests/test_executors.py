@@ -164,6 +164,10 @@ _SCRIPT = textwrap.dedent("""
 
 
     if __name__ == "__main__":  # dask's worker processes are spawned: they import this file
+        import signal
+        # as under a terminal: Ctrl-C raises KeyboardInterrupt (a shell running us in the background,
+        # as a CI runner may, starts us with SIGINT ignored, and Python then keeps it ignored)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         sys.exit(main(sys.argv[1]))
 """)
 

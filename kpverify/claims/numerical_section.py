@@ -946,7 +946,7 @@ def fig5_frequency_pairs(draw):
     f1 = draw(st.sampled_from([f for f in FIG5_HZ if f < 10.0]))
     order2 = (5.0, 10.0, 2.0, 1.5, 3.0, 7.0) + FIG5_HZ
     f2 = draw(st.sampled_from(list(dict.fromkeys(f for f in order2 if f > f1))))
-    cover(f"fig5:f/K<=0.1" if f2 / K <= 0.1 else "fig5:f/K>0.1")
+    cover("fig5:f/K<=0.1" if f2 / K <= 0.1 else "fig5:f/K>0.1")
     r1, r2 = fig5_signal(A0, A, f1), fig5_signal(A0, A, f2)
     return _fig5_scenario(op, r1, K, FIG5_MAX_PERIODS, {"signal": r2.to_dict(), "K": K})
 
