@@ -48,3 +48,36 @@ class WorkMeter:
         if self._parent is not None:
             self._parent.units += self.units
         return False
+
+
+class WorkCache:
+    """A memo whose hits charge the work units the computation cost when it was first made.
+
+    Without this a cache would make a budget depend on what earlier searches in the same process
+    (another claim, an earlier audit, a pytest session) left in it -- and the number of cases, and so
+    possibly a verdict, with it.  Oldest entries are dropped beyond ``max_size``.
+    """
+
+    def __init__(self, max_size: int = 4096):
+        self.max_size = int(max_size)
+        self._entries: dict = {}
+
+    def get(self, key, compute):
+        """The value for ``key``: computed (and metered) once, then replayed with its charge."""
+        hit = self._entries.get(key)
+        if hit is not None:
+            value, units = hit
+            charge(units)
+            return value
+        with WorkMeter() as meter:
+            value = compute()
+        if len(self._entries) >= self.max_size:
+            self._entries.pop(next(iter(self._entries)))
+        self._entries[key] = (value, meter.units)
+        return value
+
+    def clear(self) -> None:
+        self._entries.clear()
+
+    def __len__(self) -> int:
+        return len(self._entries)

@@ -136,3 +136,39 @@ def test_audit_on_a_scheduler_address_gives_the_serial_result(serial, tmp_path):
     assert got["run"]["scheduler"] == cluster.scheduler_address
     assert strip_timing(got) == strip_timing(doc), json_diff(strip_timing(got), strip_timing(doc))[:5]
     _same_files(tmp_path, out)
+
+
+def test_work_cache_charges_a_hit_what_the_computation_cost():
+    from kpverify.work import WorkCache, WorkMeter, charge
+
+    cache, calls = WorkCache(max_size=2), []
+
+    def compute():
+        calls.append(1)
+        charge(7.5)
+        return None  # a cached None is a value, not a miss
+
+    with WorkMeter() as first:
+        assert cache.get("k", compute) is None
+    with WorkMeter() as again:
+        assert cache.get("k", compute) is None
+    assert first.units == again.units == 7.5 and len(calls) == 1
+    cache.get("a", compute), cache.get("b", compute)
+    assert len(cache) == 2  # the oldest entry was dropped
+
+
+def test_a_claims_work_does_not_depend_on_what_ran_before_it_in_the_process():
+    """The Fig. 5 claims share memoised Poincare iterations; a warm cache must not shrink a claim's work."""
+    from kpverify.claims import CLAIMS
+    from kpverify.claims import numerical_section as ns
+    from kpverify.engine import PROFILES, run_claim
+
+    keys = ["fig5-below-amplitude.numerical-section", "fig5-monotone-in-gain.numerical-section"]
+    settings = PROFILES["quick"]
+    for cache in (ns._CANDIDATES, ns._PASSAGES, ns._FIG3_MEMO):
+        cache.clear()
+    cold = run_claim(CLAIMS[keys[0]], seed=5, **settings)
+    run_claim(CLAIMS[keys[1]], seed=5, **settings)
+    warm = run_claim(CLAIMS[keys[0]], seed=5, **settings)
+    assert cold.work_units > 0
+    assert (warm.work_units, warm.cases, warm.verdict) == (cold.work_units, cold.cases, cold.verdict)

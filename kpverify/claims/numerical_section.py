@@ -67,6 +67,7 @@ from ..operators import MSMAModel
 from ..scenario import Scenario
 from ..signals import SaturatingBurst, Sine, Step, signal_from_dict
 from ..solvers import solve
+from ..work import WorkCache
 from .base import Claim, Evaluation
 from .constant_input import crossing, limit_from_state, vector_states
 from .convergent_input import burst_tail_start, constant_after
@@ -244,18 +245,14 @@ def approach_slope(phi: PiecewiseLinear, v: float, d: int) -> float:
     return float(slopes[j])
 
 
-_PASSAGES: dict = {}
+_PASSAGES = WorkCache(max_size=4096)
 
 
 def ascending_passage(op, R: float, K: float, u0: float = 0.0, w0=None, t0: float = T0_STEP) -> Passage | None:
     """``_ascending_passage``, cached (the strategy and the evaluation need the same passage)."""
     w0k = None if w0 is None else tuple(np.atleast_1d(np.asarray(w0, float)).tolist())
     key = (json.dumps(op.to_dict(), sort_keys=True), float(R), float(K), float(u0), w0k, float(t0))
-    if key not in _PASSAGES:
-        if len(_PASSAGES) > 4096:
-            _PASSAGES.clear()
-        _PASSAGES[key] = _ascending_passage(op, R, K, u0, w0, t0)
-    return _PASSAGES[key]
+    return _PASSAGES.get(key, lambda: _ascending_passage(op, R, K, u0, w0, t0))
 
 
 def _ascending_passage(op, R: float, K: float, u0: float = 0.0, w0=None, t0: float = T0_STEP) -> Passage | None:
@@ -424,7 +421,7 @@ def fig3_cases(draw):
 
 
 #: evaluations of identical Fig. 3 cases (Hypothesis redraws the paper's case often); deterministic
-_FIG3_MEMO: dict = {}
+_FIG3_MEMO = WorkCache(max_size=4096)
 
 
 class Fig3ExponentialConvergence(Claim):
@@ -464,12 +461,7 @@ class Fig3ExponentialConvergence(Claim):
 
     def evaluate(self, case, method="reference"):
         key = (json.dumps(case.to_dict(), sort_keys=True), method)
-        got = _FIG3_MEMO.get(key)
-        if got is None:
-            got = self._evaluate(case, method)
-            if len(_FIG3_MEMO) > 4096:
-                _FIG3_MEMO.clear()
-            _FIG3_MEMO[key] = got
+        got = _FIG3_MEMO.get(key, lambda: self._evaluate(case, method))
         if got.decided and "rate ratio vs K2/K1" in got.details.get("parts", {}):
             cover("fig3:rate-ratio-decided")
         return got
@@ -724,7 +716,7 @@ class Candidate:
     residual: float = math.nan  # |P^m(x) - x| of the state found
 
 
-_CANDIDATES: dict = {}
+_CANDIDATES = WorkCache(max_size=4096)
 #: subharmonic orders looked for (an mT-periodic steady state; its max|e| is taken over m periods)
 M_MAX = 4
 
@@ -743,10 +735,11 @@ def find_periodic_candidate(op, r: Sine, K: float, u0: float, w0, n_max: int = F
     with r of angular frequency omega is, in tau = K t, the same problem with K = 1 and frequency omega/K;
     the iteration runs on the latter (the states after each period are the same).
     """
-    key = _candidate_key(op, r, K, u0, w0, n_max)
-    got = _CANDIDATES.get(key)
-    if got is not None:
-        return got
+    return _CANDIDATES.get(_candidate_key(op, r, K, u0, w0, n_max),
+                           lambda: _find_periodic_candidate(op, r, K, u0, w0, n_max))
+
+
+def _find_periodic_candidate(op, r: Sine, K: float, u0: float, w0, n_max: int) -> Candidate:
     rn = Sine(r.offset, r.amplitude, r.omega / K, r.phase)
     T = rn.period
     x = (float(u0), np.asarray(op.initial_state(float(u0), w0), dtype=float))
@@ -775,7 +768,6 @@ def find_periodic_candidate(op, r: Sine, K: float, u0: float, w0, n_max: int = F
         x = x_new
     if cand is None:
         cand = Candidate(False, n_max, x, residuals, 1, residuals[-1] if residuals else math.nan)
-    _CANDIDATES[key] = cand
     return cand
 
 

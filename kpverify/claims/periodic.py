@@ -46,6 +46,7 @@ from ..operators import GeneralizedPlay
 from ..scenario import Scenario
 from ..signals import PiecewiseLinearSignal, Sine
 from ..solvers import solve
+from ..work import WorkCache
 from .base import Claim, Evaluation
 from .boundedness import drift_rate, first_reach, last_below
 
@@ -213,8 +214,7 @@ class Iteration:
         return None if self.index is None else self.states[self.index]
 
 
-_ITERATION_CACHE: dict = {}
-_CACHE_SIZE = 256
+_ITERATION_CACHE = WorkCache(max_size=256)
 
 
 def iterate_poincare(op, r, K: float, x0, n_max: int = N_MAX, m_max: int = M_MAX,
@@ -226,22 +226,10 @@ def iterate_poincare(op, r, K: float, x0, n_max: int = N_MAX, m_max: int = M_MAX
     """
     import json
 
-    from ..work import WorkMeter, charge
-
     s0 = x0[1] if x0[1] is not None else 0.0
     key = json.dumps([op.to_dict(), r.to_dict(), float(K), _jsonable_state((x0[0], s0)), x0[1] is None,
                       n_max, m_max, t_horizon], sort_keys=True)
-    cached = _ITERATION_CACHE.get(key)
-    if cached is not None:
-        hit, units = cached
-        charge(units)
-        return hit
-    with WorkMeter() as meter:
-        hit = _iterate_poincare(op, r, K, x0, n_max, m_max, t_horizon)
-    if len(_ITERATION_CACHE) >= _CACHE_SIZE:
-        _ITERATION_CACHE.pop(next(iter(_ITERATION_CACHE)))
-    _ITERATION_CACHE[key] = (hit, meter.units)
-    return hit
+    return _ITERATION_CACHE.get(key, lambda: _iterate_poincare(op, r, K, x0, n_max, m_max, t_horizon))
 
 
 def _iterate_poincare(op, r, K: float, x0, n_max: int = N_MAX, m_max: int = M_MAX,
