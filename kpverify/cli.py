@@ -147,21 +147,46 @@ def cmd_figures(args) -> int:
 
 def cmd_sweep(args) -> int:
     from .executors import check_scheduler, check_workers, make_executor
-    from .sweep import SweepGrid, SweepProgress, check_out_dir, check_settings, parse_grid_spec, run_sweep, write_sweep
-
-    grid = SweepGrid(parse_grid_spec("--hz", args.hz), parse_grid_spec("--K", args.K), parse_grid_spec("--A", args.A))
-    settings = check_settings(periods=args.periods, max_periods=args.max_periods)
-    check_workers(args.workers)
-    check_scheduler(args.scheduler)
-    out = check_out_dir(args.out)  # bad inputs fail before a cluster starts
     from .interrupts import catch_interrupts
+    from .sweep import SweepGrid, SweepProgress, check_out_dir, check_settings, parse_grid_spec, run_sweep, write_sweep
+    from .sweep_checkpoint import SweepCheckpoint, load_checkpoint
 
-    with catch_interrupts(), make_executor(args.workers, args.scheduler, kind=args.executor) as ex:  # SIGTERM = Ctrl-C
-        print(f"kpverify sweep: {grid.size} point{'s' if grid.size != 1 else ''} ({grid.describe()}) on "
-              f"{ex.description}", file=sys.stderr)
-        result = run_sweep(grid, executor=ex, periods=settings["periods"], max_periods=settings["max_periods"],
-                           progress=SweepProgress(sys.stderr))
+    check_workers(args.workers)
+    check_scheduler(args.scheduler)  # bad inputs fail before a folder is made or a cluster starts
+    completed = None
+    if args.resume is not None:
+        given = [opt for opt, v in (("--hz", args.hz), ("--K", args.K), ("--A", args.A), ("--out", args.out),
+                                    ("--periods", args.periods), ("--max-periods", args.max_periods)) if v is not None]
+        if given:
+            raise ParameterError("--resume", "no " + "/".join(given) + " beside it (the checkpoint fixes the grid, "
+                                 "settings and folder)", " ".join(given))
+        grid, settings, completed = load_checkpoint(args.resume)
+        out = check_out_dir(args.resume)
+    else:
+        missing = [opt for opt, v in (("--hz", args.hz), ("--K", args.K), ("--A", args.A)) if v is None]
+        if missing:
+            raise ParameterError(missing[0], "a grid spec (start:stop:num[:log|lin] or a comma list), or --resume DIR",
+                                 "nothing")
+        grid = SweepGrid(parse_grid_spec("--hz", args.hz), parse_grid_spec("--K", args.K), parse_grid_spec("--A", args.A))
+        settings = check_settings(periods=5 if args.periods is None else args.periods,
+                                  max_periods=100 if args.max_periods is None else args.max_periods)
+        out = check_out_dir(args.out or "reports/sweep")
+    checkpoint = SweepCheckpoint(out, grid, settings, completed)
+    try:
+        with catch_interrupts(), make_executor(args.workers, args.scheduler, kind=args.executor) as ex:  # SIGTERM = ^C
+            resumed = f", {len(completed)} of them from the checkpoint" if completed else ""
+            print(f"kpverify sweep: {grid.size} point{'s' if grid.size != 1 else ''} ({grid.describe()}{resumed}) on "
+                  f"{ex.description}", file=sys.stderr)
+            result = run_sweep(grid, executor=ex, periods=settings["periods"], max_periods=settings["max_periods"],
+                               tol=settings["tol"], n_per=settings["samples_per_period"],
+                               progress=SweepProgress(sys.stderr), completed=completed, on_task=checkpoint.add)
+    except KeyboardInterrupt:
+        checkpoint.write()
+        print(f"kpverify sweep: interrupted; {len(checkpoint.completed)} of {grid.size} points are saved in "
+              f"{checkpoint.path}; continue with: kpverify sweep --resume {out}", file=sys.stderr)
+        return 130
     paths = write_sweep(result, out)
+    checkpoint.remove()
     for line in result.summary_lines():
         print(line)
     for path in paths:
@@ -233,12 +258,14 @@ def build_parser() -> argparse.ArgumentParser:
     w = p["sweep"]
     for opt, what in (("--hz", "frequencies f [Hz] (omega = 2 pi f)"), ("--K", "gains K"),
                       ("--A", "sine amplitudes A (r = 1.1 + A sin(2 pi f t - pi/2))")):
-        w.add_argument(opt, required=True, metavar="SPEC",
+        w.add_argument(opt, default=None, metavar="SPEC",
                        help=f"{what}: start:stop:num[:log|lin] (e.g. 0.1:10:20:log) or a comma list (e.g. 0.5,1,2)")
-    w.add_argument("--out", default="reports/sweep", metavar="DIR", help="output folder (default: reports/sweep)")
+    w.add_argument("--out", default=None, metavar="DIR", help="output folder (default: reports/sweep)")
+    w.add_argument("--resume", default=None, metavar="DIR",
+                   help="continue the interrupted sweep in DIR from its sweep.partial.json (same grid and settings)")
     _executor_options(w, "sweep points")
-    w.add_argument("--periods", type=int, default=5, metavar="N", help="periods simulated first (default 5)")
-    w.add_argument("--max-periods", type=int, default=100, metavar="N",
+    w.add_argument("--periods", type=int, default=None, metavar="N", help="periods simulated first (default 5)")
+    w.add_argument("--max-periods", type=int, default=None, metavar="N",
                    help="period budget of a point that has not settled (default 100)")
     return parser
 

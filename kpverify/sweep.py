@@ -342,12 +342,16 @@ def _task_layout(n: int, chunk: int) -> list[list[int]]:
 
 
 def run_sweep(grid: SweepGrid, *, executor=None, chunk: int | None = None, periods: int = 5, tol: float = 1e-6,
-              max_periods: int = 100, n_per: int = 400, progress=None) -> SweepResult:
+              max_periods: int = 100, n_per: int = 400, progress=None, completed: dict | None = None,
+              on_task=None) -> SweepResult:
     """Steady-state max |e| at every point of ``grid`` (see the module doc).
 
     ``executor``: a :class:`kpverify.executors.Executor` (not closed here); None runs serially.
     ``chunk``: points per task (default: >= 8 tasks per worker when the grid allows, <= 16 points each).
     ``progress(done_points, total_points)`` is called in this process as tasks finish.
+    ``completed``: points already computed (flat index -> (record, wall s, cpu s), e.g. from
+    ``sweep_checkpoint.load_checkpoint``): only the others are computed.  ``on_task(records)`` gets
+    each finished task's [(flat, record, wall s, cpu s)] (not a task that failed as a whole).
     """
     from .executors import SerialExecutor, TaskFailure, chunk_size
 
@@ -357,16 +361,22 @@ def run_sweep(grid: SweepGrid, *, executor=None, chunk: int | None = None, perio
     own = executor is None
     ex = SerialExecutor() if own else executor
     n = grid.size
+    completed = dict(completed or {})
+    pending = [i for i in range(n) if i not in completed]
     if chunk is None:
-        chunk = chunk_size(n, ex.workers, per_worker=TASKS_PER_WORKER, cap=MAX_CHUNK)
+        chunk = chunk_size(len(pending), ex.workers, per_worker=TASKS_PER_WORKER, cap=MAX_CHUNK)
     elif isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
         raise ParameterError("chunk", "an integer >= 1 (points per task)", chunk)
-    layout = _task_layout(n, int(chunk))
+    layout = [[pending[j] for j in idx] for idx in _task_layout(len(pending), int(chunk))] if pending else []
     tasks = [(idx, [grid.point(i) for i in idx], settings) for idx in layout]
     points: list = [None] * n
     wall_pt, cpu_pt = [math.nan] * n, [math.nan] * n
+    for flat, (rec, w, c) in completed.items():
+        points[flat] = rec
+        wall_pt[flat] = math.nan if w is None else w
+        cpu_pt[flat] = math.nan if c is None else c
     failures = []
-    done = 0
+    done = len(completed)
     t0 = time.perf_counter()
     try:
         for k, value in ex.imap_unordered(sweep_task, tasks):
@@ -380,6 +390,8 @@ def run_sweep(grid: SweepGrid, *, executor=None, chunk: int | None = None, perio
                 for flat, rec, w, c in value:
                     points[flat] = rec
                     wall_pt[flat], cpu_pt[flat] = w, c
+                if on_task is not None:
+                    on_task(value)
             done += len(idx)
             if progress is not None:
                 progress(done, n)
@@ -388,7 +400,7 @@ def run_sweep(grid: SweepGrid, *, executor=None, chunk: int | None = None, perio
             ex.close()
     wall = time.perf_counter() - t0
     timing = {"wall_s": wall, "executor": ex.description, "kind": ex.kind, "workers": ex.workers,
-              "points_per_task": int(chunk), "tasks": len(layout),
+              "points_per_task": int(chunk), "tasks": len(layout), "resumed_points": len(completed),
               "point_wall_s_sum": float(np.nansum(wall_pt)), "point_cpu_s_sum": float(np.nansum(cpu_pt)),
               "point_wall_s": [None if math.isnan(w) else w for w in wall_pt],
               "point_cpu_s": [None if math.isnan(c) else c for c in cpu_pt]}
