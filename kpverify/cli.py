@@ -41,6 +41,14 @@ def _audit_claims(ids, claims_file):
     return claims
 
 
+def _nothing_beside_resume(args, options, fixed: str) -> None:
+    """``--resume DIR`` takes ``fixed`` from DIR: any of ``options`` (dest names) given beside it is an error."""
+    given = [f"--{k.replace('_', '-')}" for k in options if getattr(args, k) is not None]
+    if given:
+        raise ParameterError("--resume", "no " + "/".join(given) + f" beside it (the run being resumed fixes {fixed})",
+                             " ".join(given))
+
+
 def cmd_audit(args) -> int:
     from . import __version__
     from .audit import Progress, check_out_dir, check_workers, load_resume, profile_settings, run_audit
@@ -48,11 +56,8 @@ def cmd_audit(args) -> int:
     check_workers(args.workers)
     resume = None
     if args.resume is not None:
-        given = [f"--{k.replace('_', '-')}" for k in ("profile", "seed", "claims", "claims_file", "out")
-                 if getattr(args, k) is not None]
-        if given:
-            raise ParameterError("--resume", "no " + "/".join(given) + " beside it (the audit being resumed fixes "
-                                 "its profile, seed, claims and folder)", " ".join(given))
+        _nothing_beside_resume(args, ("profile", "seed", "claims", "claims_file", "out"),
+                               "its profile, seed, claims and folder")
         resume = load_resume(args.resume, version=__version__)
         profile, seed, out, claims_file = resume.profile, resume.seed, args.resume, resume.claims_file
         claims = _audit_claims(resume.keys, claims_file)
@@ -61,9 +66,8 @@ def cmd_audit(args) -> int:
         seed = 0 if args.seed is None else args.seed
         out = args.out or "reports"
         claims_file = args.claims_file
-        profile_settings(profile)  # bad inputs fail before anything runs
         claims = _audit_claims(args.claims, claims_file)
-    profile_settings(profile)
+    profile_settings(profile)  # bad inputs fail before anything runs
     check_out_dir(out, "--resume" if resume is not None else "--out")
     from .interrupts import catch_interrupts
 
@@ -155,21 +159,18 @@ def cmd_sweep(args) -> int:
     check_scheduler(args.scheduler)  # bad inputs fail before a folder is made or a cluster starts
     completed = None
     if args.resume is not None:
-        given = [opt for opt, v in (("--hz", args.hz), ("--K", args.K), ("--A", args.A), ("--out", args.out),
-                                    ("--periods", args.periods), ("--max-periods", args.max_periods)) if v is not None]
-        if given:
-            raise ParameterError("--resume", "no " + "/".join(given) + " beside it (the checkpoint fixes the grid, "
-                                 "settings and folder)", " ".join(given))
+        _nothing_beside_resume(args, ("hz", "K", "A", "out", "periods", "max_periods"),
+                               "its grid, settings and folder")
         grid, settings, completed = load_checkpoint(args.resume)
-        out = check_out_dir(args.resume)
+        out = check_out_dir(args.resume, "--resume")
     else:
         missing = [opt for opt, v in (("--hz", args.hz), ("--K", args.K), ("--A", args.A)) if v is None]
         if missing:
             raise ParameterError(missing[0], "a grid spec (start:stop:num[:log|lin] or a comma list), or --resume DIR",
                                  "nothing")
         grid = SweepGrid(parse_grid_spec("--hz", args.hz), parse_grid_spec("--K", args.K), parse_grid_spec("--A", args.A))
-        settings = check_settings(periods=5 if args.periods is None else args.periods,
-                                  max_periods=100 if args.max_periods is None else args.max_periods)
+        settings = check_settings(**{k: v for k, v in (("periods", args.periods), ("max_periods", args.max_periods))
+                                     if v is not None})
         out = check_out_dir(args.out or "reports/sweep")
     checkpoint = SweepCheckpoint(out, grid, settings, completed)
     try:

@@ -106,10 +106,6 @@ class _Violation(Exception):
     pass
 
 
-class _OutOfTime(Exception):
-    """Raised inside the test to end the search when the time budget is spent."""
-
-
 def significant(ev) -> bool:
     return ev.violated and (ev.margin_ratio - 1.0) > SIGNIFICANCE
 
@@ -145,7 +141,6 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
         if failures and shrink_budget is not None and meter.units - stats["shrink_from"] > shrink_budget:
             ev = failing.get(_case_key(case))
             if ev is None:
-                stats["shrink_stopped"] = True
                 return  # not evaluated: shrinking is over budget
             failures.append((case, ev))
             raise _Violation(f"{claim.key}: lhs {ev.lhs!r} > rhs {ev.rhs!r}")
@@ -198,8 +193,6 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
         try:
             test()
         except _Violation:
-            pass
-        except _OutOfTime:
             pass
         except Exception as exc:  # Unsatisfiable etc.: the search could not draw valid cases
             if stats.get("evaluating") and not failures:

@@ -18,10 +18,6 @@ import threading
 _requested = threading.Event()
 
 
-def requested() -> bool:
-    return _requested.is_set()
-
-
 def check() -> None:
     """Raise KeyboardInterrupt if SIGINT/SIGTERM arrived under ``catch_interrupts`` (even if it was swallowed)."""
     if _requested.is_set():

@@ -29,6 +29,23 @@ def load_json(path, what: str = "file") -> dict:
         raise ParameterError(what, "valid JSON (nested too deeply to read)", str(p)) from None
 
 
+def writable_folder(path, param: str = "--out", subfolders=()) -> Path:
+    """Create folder ``path`` (and ``subfolders`` in it) and check that it takes files; errors name ``param``."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise ParameterError(param, "a folder", f"{p} (not a folder)")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        for sub in subfolders:
+            (p / sub).mkdir(exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".kpverify-write-test.", dir=p)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as exc:
+        raise ParameterError(param, "a writable folder", f"{p} ({exc.strerror or exc})") from None
+    return p
+
+
 def write_bytes_atomic(path, data: bytes) -> Path:
     """Write via a temporary file in the same folder and os.replace: never half a file."""
     p = Path(path)

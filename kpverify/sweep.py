@@ -28,10 +28,8 @@ import csv
 import io
 import json
 import math
-import os
 import re
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ParameterError, ParameterTypeError
-from .io import write_bytes_atomic, write_text_atomic
+from .io import writable_folder, write_bytes_atomic, write_text_atomic
 from .signals import Sine
 from .validation import finite_array
 
@@ -431,19 +429,9 @@ class SweepProgress:
 # --------------------------------------------------------------------------- writing
 
 
-def check_out_dir(out) -> Path:
-    """Create ``out`` and check that it takes files (ParameterError naming --out)."""
-    p = Path(out)
-    if p.exists() and not p.is_dir():
-        raise ParameterError("--out", "a folder", f"{p} (not a folder)")
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=".kpverify-write-test.", dir=p)
-        os.close(fd)
-        os.unlink(tmp)
-    except OSError as exc:
-        raise ParameterError("--out", "a writable folder", f"{p} ({exc.strerror or exc})") from None
-    return p
+def check_out_dir(out, param: str = "--out") -> Path:
+    """Create ``out`` and check that it takes files (ParameterError naming ``param``)."""
+    return writable_folder(out, param)
 
 
 def _clean(x):

@@ -119,11 +119,18 @@ def test_user_claims_file_runs_identically_on_dask(tmp_path):
 
 def test_work_units_are_recorded_and_bound_the_search(serial):
     _, doc = serial
-    budget = doc["profile_settings"]["work_budget"]
-    for c in doc["claims"]:
-        assert c["work_units"] >= 0
-        if "work budget" in c["reason"]:  # stopped by the budget: spent it (by at most one case's work)
-            assert c["work_units"] > budget
+    units = {c["key"]: c["work_units"] for c in doc["claims"]}
+    assert all(u >= 0 for u in units.values()) and units["periodic-existence.repaired"] > 0
+    from kpverify.claims import CLAIMS
+    from kpverify.engine import run_claim
+
+    claim = CLAIMS["periodic-existence.repaired"]
+    free = run_claim(claim, max_examples=60, seed=3)
+    budget = free.work_units / 4
+    capped = run_claim(claim, max_examples=60, seed=3, work_budget=budget)
+    assert "work budget" in capped.reason and "work budget" not in free.reason
+    assert capped.cases < free.cases
+    assert budget < capped.work_units < free.work_units  # stopped at the first case past the budget
 
 
 def test_audit_on_a_scheduler_address_gives_the_serial_result(serial, tmp_path):

@@ -10,15 +10,14 @@ the result is the report an uninterrupted audit would have written (timings asid
 
 from __future__ import annotations
 
-import os
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import engine
 from ..errors import ParameterError
-from ..io import write_json_atomic, write_text_atomic
+from ..executors import check_workers
+from ..io import writable_folder, write_json_atomic, write_text_atomic
 from ..replay import to_jsonable
 from ..report import ReportEntry, render_audit, text_table
 from .artifacts import replay_command, write_counterexample
@@ -39,23 +38,7 @@ def profile_settings(profile: str) -> dict:
 
 def check_out_dir(out, param: str = "--out") -> Path:
     """Create ``out`` (and its counterexamples folder) and check that it takes files."""
-    p = Path(out)
-    if p.exists() and not p.is_dir():
-        raise ParameterError(param, "a folder", f"{p} (not a folder)")
-    try:
-        (p / "counterexamples").mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=".kpverify-write-test.", dir=p)
-        os.close(fd)
-        os.unlink(tmp)
-    except OSError as exc:
-        raise ParameterError(param, "a writable folder", f"{p} ({exc.strerror or exc})") from None
-    return p
-
-
-def check_workers(workers) -> int:
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ParameterError("--workers", "an integer >= 1", workers)
-    return workers
+    return writable_folder(out, param, subfolders=("counterexamples",))
 
 
 @dataclass
