@@ -20,7 +20,7 @@ The load average is printed before and after, and for each run the CPU share of 
 cores the workers get less than a core each, the share drops below 1 and so do the ratios;
 re-run when the load was high.
 
-Run:  /work/venv/bin/python bench/bench_sweep.py [--hz SPEC --K SPEC --A SPEC] [--workers 2] [--no-dask] [--json out.json]
+Run:  python bench/bench_sweep.py [--hz SPEC --K SPEC --A SPEC] [--workers 2] [--no-dask] [--json out.json]
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ import time
 import numpy as np
 
 from kpverify.executors import distributed_available, make_executor
-from kpverify.sweep import SweepGrid, _task_layout, parse_grid_spec, run_sweep, sweep_json
+from kpverify.sweep import SweepGrid, parse_grid_spec, run_sweep, sweep_json, task_layout
 
 GOAL_SPEEDUP = 1.7
 EXTRAPOLATE_POINTS = 10_000
@@ -51,9 +51,9 @@ def _doc(res) -> str:
     return text[: text.index('\n  "timing"')]
 
 
-def _timed(grid, executor, periods, max_periods):
+def _timed(grid, executor, max_periods):
     c0, t0 = time.process_time(), time.perf_counter()
-    res = run_sweep(grid, executor=executor, periods=periods, max_periods=max_periods)
+    res = run_sweep(grid, executor=executor, max_periods=max_periods)
     return res, time.perf_counter() - t0, time.process_time() - c0
 
 
@@ -62,7 +62,7 @@ def _modelled_wall(res, workers) -> float:
     task order to the first free worker (what both executors do), no overheads."""
     cpu = res.timing["point_cpu_s"]
     free = [0.0] * workers
-    for idx in _task_layout(len(cpu), res.timing["points_per_task"]):
+    for idx in task_layout(len(cpu), res.timing["points_per_task"]):
         k = free.index(min(free))
         free[k] += sum(cpu[i] for i in idx)
     return max(free)
@@ -80,8 +80,7 @@ def main(argv=None) -> int:
     ap.add_argument("--K", default="5:100:4:log", help="gain grid spec (default 5:100:4:log)")
     ap.add_argument("--A", default="0.5:1.5:3", help="amplitude grid spec (default 0.5:1.5:3)")
     ap.add_argument("--workers", type=int, default=2, help="workers of the parallel runs (default 2)")
-    ap.add_argument("--periods", type=int, default=5)
-    ap.add_argument("--max-periods", type=int, default=100)
+    ap.add_argument("--max-periods", type=int, default=100, help="period budget of a point (default 100)")
     ap.add_argument("--no-dask", action="store_true", help="skip the dask LocalCluster run")
     ap.add_argument("--json", help="also write the numbers to this file")
     args = ap.parse_args(argv)
@@ -93,10 +92,10 @@ def main(argv=None) -> int:
            "workers": args.workers, "loadavg_before": _load()}
     print(f"python {res['python']}, numpy {res['numpy']}, {platform.machine()}, {os.cpu_count()} CPUs, "
           f"load average {res['loadavg_before']:.2f} (ratios drop when other jobs share the CPUs)")
-    print(f"grid: {grid.describe()} = {n} points; periods {args.periods}, budget {args.max_periods}")
+    print(f"grid: {grid.describe()} = {n} points; period budget {args.max_periods}")
 
     # 1. serial
-    serial, t_serial, cpu_serial = _timed(grid, None, args.periods, args.max_periods)
+    serial, t_serial, cpu_serial = _timed(grid, None, args.max_periods)
     w = np.asarray(serial.timing["point_wall_s"], float)
     c = serial.timing["point_cpu_s_sum"] / n
     s = serial.summary()
@@ -111,7 +110,7 @@ def main(argv=None) -> int:
 
     # 2. fork pool
     with make_executor(args.workers, kind="processes") as ex:
-        forked, t_fork, _ = _timed(grid, ex, args.periods, args.max_periods)
+        forked, t_fork, _ = _timed(grid, ex, args.max_periods)
         desc = ex.description
     same_fork = _doc(forked) == ref
     print(f"fork pool:         {t_fork:7.2f} s wall on {desc} ({forked.timing['tasks']} tasks of <= "
@@ -125,7 +124,7 @@ def main(argv=None) -> int:
         t0 = time.perf_counter()
         with make_executor(args.workers, kind="dask") as ex:
             t_start = time.perf_counter() - t0
-            dasked, t_dask, _ = _timed(grid, ex, args.periods, args.max_periods)
+            dasked, t_dask, _ = _timed(grid, ex, args.max_periods)
             desc = ex.description
             t1 = time.perf_counter()
         t_close = time.perf_counter() - t1

@@ -16,6 +16,8 @@ from .operators import (
     operator_from_dict,
 )
 
+from .solvers import Solution, solve
+
 __version__ = "0.1.0"
 
 __all__ = [
@@ -23,4 +25,5 @@ __all__ = [
     "KpverifyError", "ParameterError", "ParameterTypeError",
     "HysteresisOperator", "GeneralizedPlay", "Play", "SaturatedPlay", "Stop",
     "ParallelPlays", "PrandtlIshlinskii", "KPHysteron", "KPOperator", "MSMAModel", "operator_from_dict",
+    "solve", "Solution",
 ]

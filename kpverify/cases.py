@@ -1,6 +1,6 @@
-"""Cases a claim is tested on: ODE ``Scenario``s and operator-level ``OperatorCase``s.
+"""Cases a claim is tested on: ODE ``Scenario``s, ``ProblemPair``s of two and operator-level ``OperatorCase``s.
 
-``case_from_dict`` reads either from a counterexample file (field ``type``).
+``case_from_dict`` reads any of them from a counterexample file (field ``type``).
 """
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import KpverifyError, ParameterError, ParameterTypeError, renamed
+from .errors import KpverifyError, ParameterError, ParameterTypeError, prefixed, renamed
 from .scenario import Scenario
 from .validation import finite_array
 
@@ -90,6 +90,43 @@ class OperatorCase:
         return c
 
 
+@dataclass
+class ProblemPair:
+    """Two Cauchy problems a claim compares (two gains, two frequencies): ``first`` and its ``partner``.
+
+    ``build()`` is the first problem's (operator, signal), so that code viewing a case shows the first.
+    """
+
+    first: Scenario
+    partner: Scenario
+
+    def build(self):
+        return self.first.build()
+
+    def to_dict(self) -> dict:
+        return {"type": "pair", "first": self.first.to_dict(), "partner": self.partner.to_dict()}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ProblemPair":
+        return cls(_pair_member(d, "first"), _pair_member(d, "partner"))
+
+
+def _pair_member(d: dict, key: str) -> Scenario:
+    """``d[key]`` as a Scenario; errors name ``case.<key>.<field>``."""
+    name = f"case.{key}"
+    if key not in d:
+        raise ParameterError(name, "a scenario (missing field)")
+    if not isinstance(d[key], dict):
+        raise ParameterTypeError(name, "a scenario (a JSON object)", d[key])
+    try:
+        return Scenario.from_dict(d[key])
+    except KpverifyError as exc:
+        param = getattr(exc, "parameter", None)
+        if param is not None and param.startswith("scenario."):
+            exc = renamed(exc, param[len("scenario."):])
+        raise prefixed(exc, name) from None
+
+
 def case_to_dict(case) -> dict:
     if isinstance(case, Scenario):
         return {"type": "scenario", **case.to_dict()}
@@ -104,4 +141,6 @@ def case_from_dict(d: dict):
         return Scenario.from_dict({k: v for k, v in d.items() if k != "type"})
     if kind == "operator":
         return OperatorCase.from_dict(d)
-    raise ParameterError("case.type", "'scenario' or 'operator'", kind)
+    if kind == "pair":
+        return ProblemPair.from_dict(d)
+    raise ParameterError("case.type", "'scenario', 'operator' or 'pair'", kind)

@@ -13,7 +13,28 @@ import argparse
 import sys
 import time
 
-from .errors import KpverifyError, ParameterError
+from .errors import KpverifyError, ParameterError, renamed
+
+
+#: Per command, the options its errors are reported with: the library names the API parameter
+#: (``workers``, ``claims_file``, ``dt``), the command line the option that set it.
+OPTIONS = {
+    "audit": {"claims": "--claims", "claims_file": "--claims-file", "profile": "--profile", "seed": "--seed",
+              "out": "--out", "resume": "--resume", "workers": "--workers", "scheduler": "--scheduler",
+              "kind": "--executor"},
+    "replay": {"rrd": "--rrd"},
+    "simulate": {"rrd": "--rrd", "png": "--png", "method": "--method", "dt": "--dt"},
+    "figures": {"out": "--out"},
+    "sweep": {"hz": "--hz", "K": "--K", "A": "--A", "grid": "--hz x --K x --A", "out": "--out", "resume": "--resume",
+              "max_periods": "--max-periods", "workers": "--workers",
+              "scheduler": "--scheduler", "kind": "--executor"},
+}
+
+
+def as_typed(exc: KpverifyError, command: str) -> KpverifyError:
+    """``exc`` naming the option of ``command`` that set its parameter (``OPTIONS``), else ``exc`` itself."""
+    option = OPTIONS.get(command, {}).get(getattr(exc, "parameter", None))
+    return renamed(exc, option) if option else exc
 
 
 class _Parser(argparse.ArgumentParser):
@@ -68,7 +89,7 @@ def cmd_audit(args) -> int:
         claims_file = args.claims_file
         claims = _audit_claims(args.claims, claims_file)
     profile_settings(profile)  # bad inputs fail before anything runs
-    check_out_dir(out, "--resume" if resume is not None else "--out")
+    check_out_dir(out, "resume" if resume is not None else "out")
     from .interrupts import catch_interrupts
 
     start = time.perf_counter()
@@ -122,6 +143,8 @@ def cmd_simulate(args) -> int:
         check_rrd_path(args.rrd)
     if args.png is not None:
         check_png_path(args.png)
+    if args.dt is not None and args.method != "euler":  # an option combination: said with the options
+        raise ParameterError("--dt", "--method euler with it (the reference solver picks its own steps)", args.dt)
     outcome = simulate(args.scenario, method=args.method, dt=args.dt)
     for line in outcome.lines():
         print(line)
@@ -153,24 +176,23 @@ def cmd_sweep(args) -> int:
     from .executors import check_scheduler, check_workers, make_executor
     from .interrupts import catch_interrupts
     from .sweep import SweepGrid, SweepProgress, check_out_dir, check_settings, parse_grid_spec, run_sweep, write_sweep
-    from .sweep_checkpoint import SweepCheckpoint, load_checkpoint
+    from .sweep.checkpoint import SweepCheckpoint, load_checkpoint
 
     check_workers(args.workers)
     check_scheduler(args.scheduler)  # bad inputs fail before a folder is made or a cluster starts
     completed = None
     if args.resume is not None:
-        _nothing_beside_resume(args, ("hz", "K", "A", "out", "periods", "max_periods"),
+        _nothing_beside_resume(args, ("hz", "K", "A", "out", "max_periods"),
                                "its grid, settings and folder")
         grid, settings, completed = load_checkpoint(args.resume)
-        out = check_out_dir(args.resume, "--resume")
+        out = check_out_dir(args.resume, "resume")
     else:
         missing = [opt for opt, v in (("--hz", args.hz), ("--K", args.K), ("--A", args.A)) if v is None]
         if missing:
             raise ParameterError(missing[0], "a grid spec (start:stop:num[:log|lin] or a comma list), or --resume DIR",
                                  "nothing")
-        grid = SweepGrid(parse_grid_spec("--hz", args.hz), parse_grid_spec("--K", args.K), parse_grid_spec("--A", args.A))
-        settings = check_settings(**{k: v for k, v in (("periods", args.periods), ("max_periods", args.max_periods))
-                                     if v is not None})
+        grid = SweepGrid(parse_grid_spec("hz", args.hz), parse_grid_spec("K", args.K), parse_grid_spec("A", args.A))
+        settings = check_settings(**({} if args.max_periods is None else {"max_periods": args.max_periods}))
         out = check_out_dir(args.out or "reports/sweep")
     checkpoint = SweepCheckpoint(out, grid, settings, completed)
     try:
@@ -178,8 +200,7 @@ def cmd_sweep(args) -> int:
             resumed = f", {len(completed)} of them from the checkpoint" if completed else ""
             print(f"kpverify sweep: {grid.size} point{'s' if grid.size != 1 else ''} ({grid.describe()}{resumed}) on "
                   f"{ex.description}", file=sys.stderr)
-            result = run_sweep(grid, executor=ex, periods=settings["periods"], max_periods=settings["max_periods"],
-                               tol=settings["tol"], n_per=settings["samples_per_period"],
+            result = run_sweep(grid, executor=ex, max_periods=settings["max_periods"],
                                progress=SweepProgress(sys.stderr), completed=completed, on_task=checkpoint.add)
     except KeyboardInterrupt:
         checkpoint.write()
@@ -265,9 +286,8 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--resume", default=None, metavar="DIR",
                    help="continue the interrupted sweep in DIR from its sweep.partial.json (same grid and settings)")
     _executor_options(w, "sweep points")
-    w.add_argument("--periods", type=int, default=None, metavar="N", help="periods simulated first (default 5)")
     w.add_argument("--max-periods", type=int, default=None, metavar="N",
-                   help="period budget of a point that has not settled (default 100)")
+                   help="period budget of a point's Poincare iteration (default 100)")
     return parser
 
 
@@ -283,7 +303,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return COMMANDS[args.command][1](args)
     except KpverifyError as exc:
-        print(f"kpverify {args.command}: error: {exc}", file=sys.stderr)
+        print(f"kpverify {args.command}: error: {as_typed(exc, args.command)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"kpverify {args.command}: interrupted", file=sys.stderr)

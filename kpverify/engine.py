@@ -20,8 +20,11 @@ from hypothesis import seed as hypothesis_seed
 
 from .cases import case_to_dict
 from .certification import certify
+from .claims.base import measure
 from .coverage import CoverageCounter
+from .dynamics import REFERENCE
 from .interrupts import check as check_interrupt
+from .jsonvalues import encode, encode_float
 from .work import WorkMeter
 
 #: Search size per claim for each audit profile (``kpverify audit --profile``): at most
@@ -61,14 +64,8 @@ class ClaimResult:
             "variant": self.variant,
             "verdict": self.verdict,
             "cases": self.cases,
-            "max_margin_ratio": _json_float(self.max_margin_ratio),
+            "max_margin_ratio": encode_float(self.max_margin_ratio),
         }
-
-
-def _json_float(x: float):
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return None if x is None or math.isnan(x) else ("inf" if x > 0 else "-inf")
-    return float(x)
 
 
 @contextlib.contextmanager
@@ -151,7 +148,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
             stats["out_of_budget"] = "work" if work_budget is not None and meter.units > work_budget else "time"
             return
         stats["evaluating"] = True
-        ev = claim.evaluate(case, method="reference")
+        ev = measure(claim, case, REFERENCE)
         stats["evaluating"] = False
         stats["n"] += 1
         if not ev.decided:
@@ -211,7 +208,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
     )
     if failures:
         case, ev = failures[-1]  # Hypothesis replays the shrunk example last
-        cert = certify(claim, case, ev)
+        cert = certify(claim, case)
         cx = counterexample_record(claim, case, ev, cert)
         if cert.certified:
             return ClaimResult(verdict="refuted", reason="certified counterexample: " + cert.detail,
@@ -249,14 +246,14 @@ def counterexample_record(claim, case, ev, cert) -> dict:
         "quantity": claim.quantity,
         "bound": claim.bound,
         "case": case_to_dict(case),
-        "evaluation": {
-            "lhs": _json_float(ev.lhs),
-            "rhs": _json_float(ev.rhs),
-            "violation": _json_float(ev.violation),
-            "margin_ratio": _json_float(ev.margin_ratio),
-            "error_estimate": _json_float(ev.error_estimate),
-            "t_violation": _json_float(ev.t_violation) if ev.t_violation is not None else None,
-            "details": {k: (_json_float(v) if isinstance(v, float) else v) for k, v in ev.details.items()},
-        },
+        "evaluation": encode({
+            "lhs": ev.lhs,
+            "rhs": ev.rhs,
+            "violation": ev.violation,
+            "margin_ratio": ev.margin_ratio,
+            "error_estimate": ev.error_estimate,
+            "t_violation": ev.t_violation,
+            "details": ev.details,
+        }),
         "certificate": cert.to_dict(),
     }

@@ -7,33 +7,28 @@ class KpverifyError(Exception):
     """Base class of every error kpverify raises on purpose."""
 
 
-class ParameterError(KpverifyError, ValueError):
+class _BadParameter(KpverifyError):
+    """Shared constructor: ``str(err)`` reads ``<parameter>: expected <expected>, got <got>``."""
+
+    def __init__(self, parameter: str, expected: str, got: object = None):
+        self.parameter = parameter
+        self.expected = expected
+        self.got = got
+        msg = f"{parameter}: expected {expected}"
+        if got is not None:
+            msg += f", got {_short(got)}"
+        super().__init__(msg)
+
+
+class ParameterError(_BadParameter, ValueError):
     """A parameter has the right type but an inadmissible value.
 
     ``str(err)`` reads ``<parameter>: expected <expected>, got <got>``.
     """
 
-    def __init__(self, parameter: str, expected: str, got: object = None):
-        self.parameter = parameter
-        self.expected = expected
-        self.got = got
-        msg = f"{parameter}: expected {expected}"
-        if got is not None:
-            msg += f", got {_short(got)}"
-        super().__init__(msg)
 
-
-class ParameterTypeError(KpverifyError, TypeError):
+class ParameterTypeError(_BadParameter, TypeError):
     """A parameter has the wrong type or shape."""
-
-    def __init__(self, parameter: str, expected: str, got: object = None):
-        self.parameter = parameter
-        self.expected = expected
-        self.got = got
-        msg = f"{parameter}: expected {expected}"
-        if got is not None:
-            msg += f", got {_short(got)}"
-        super().__init__(msg)
 
 
 def renamed(exc: KpverifyError, parameter: str) -> KpverifyError:
@@ -42,7 +37,7 @@ def renamed(exc: KpverifyError, parameter: str) -> KpverifyError:
     Used where a nested description is read (``operator.left.x``, ``signal.value``,
     ``initial.w0``): the inner constructor names its own argument, the reader the field.
     """
-    if not isinstance(exc, (ParameterError, ParameterTypeError)):
+    if not isinstance(exc, _BadParameter):
         return exc
     new = type(exc)(parameter, exc.expected, exc.got)
     new.__cause__ = exc.__cause__

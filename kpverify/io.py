@@ -1,4 +1,4 @@
-"""Reading and atomic writing of the files kpverify produces (JSON, text)."""
+"""Reading and atomic writing of the files kpverify produces (text, and JSON as :mod:`.jsonvalues` encodes it)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import tempfile
 from pathlib import Path
 
 from .errors import ParameterError
+from .jsonvalues import dumps
 
 
 def load_json(path, what: str = "file") -> dict:
@@ -29,7 +30,7 @@ def load_json(path, what: str = "file") -> dict:
         raise ParameterError(what, "valid JSON (nested too deeply to read)", str(p)) from None
 
 
-def writable_folder(path, param: str = "--out", subfolders=()) -> Path:
+def writable_folder(path, param: str = "out", subfolders=()) -> Path:
     """Create folder ``path`` (and ``subfolders`` in it) and check that it takes files; errors name ``param``."""
     p = Path(path)
     if p.exists() and not p.is_dir():
@@ -74,4 +75,5 @@ def write_text_atomic(path, text: str) -> Path:
 
 
 def write_json_atomic(path, data) -> Path:
-    return write_text_atomic(path, json.dumps(data, indent=2) + "\n")
+    """``data`` as indented JSON (non-finite floats as "inf"/"-inf"/"nan", ``allow_nan=False``)."""
+    return write_text_atomic(path, dumps(data, indent=2) + "\n")

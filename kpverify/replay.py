@@ -14,7 +14,7 @@ marker at ``Evaluation.t_violation``.
 
 from __future__ import annotations
 
-import json
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,6 +23,7 @@ import numpy as np
 
 from .errors import KpverifyError, ParameterError, ParameterTypeError, renamed
 from .io import load_json
+from .jsonvalues import decode_float_or_nan, dumps
 from .recordings import CurveArrays, TraceArrays, ViolationArrays, write_recording
 from .validation import finite_float
 
@@ -32,50 +33,6 @@ GRID_POINTS = 4001
 SIMULATE_METHODS = ("reference", "euler")
 COUNTEREXAMPLE_SCHEMA = "kpverify.counterexample"
 COUNTEREXAMPLE_SCHEMA_VERSION = 1
-
-
-# --------------------------------------------------------------------------- JSON helpers
-
-
-def to_jsonable(obj):
-    """A copy of ``obj`` that ``json.dumps(allow_nan=False)`` accepts.
-
-    numpy scalars and arrays become Python numbers and lists, NaN becomes null
-    and +-inf the strings "inf"/"-inf" (the convention of ``engine._json_float``).
-    """
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return to_jsonable(obj.item())
-    if isinstance(obj, float):
-        if math.isnan(obj):
-            return None
-        if math.isinf(obj):
-            return "inf" if obj > 0 else "-inf"
-        return obj
-    if obj is None or isinstance(obj, (bool, int, str)):
-        return obj
-    return str(obj)
-
-
-def json_text(obj) -> str:
-    return json.dumps(to_jsonable(obj), indent=2, allow_nan=False) + "\n"
-
-
-def _as_float(x) -> float:
-    """A number of a counterexample file back to float ("inf" strings, null = NaN)."""
-    if x is None:
-        return math.nan
-    if isinstance(x, str):
-        try:
-            return float(x)
-        except ValueError:
-            return math.nan
-    return float(x)
 
 
 # --------------------------------------------------------------------------- what plots and recordings show
@@ -124,25 +81,22 @@ def _solve(case, which: int, method: str, dt: float | None = None):
         init = case.initial if which == 0 else case.second
         if dt is not None:
             return _euler_at(op, r, case.K, init, case.t_end, dt)
-        from .certification import euler_with_estimate
+        from .solvers import solve  # the certification's independent method: Euler with step halving
 
-        return euler_with_estimate(op, r, K=case.K, u0=init.u0, w0=init.w0, t_end=case.t_end)
+        return solve(op, r, K=case.K, u0=init.u0, w0=init.w0, t_end=case.t_end, method="euler-halving")
     raise ParameterError("method", f"one of {SIMULATE_METHODS}", method)
 
 
 def _euler_at(op, r, K, init, t_end, dt):
-    """Forward Euler with the step ``dt`` (``simulate --dt``); error estimate 2 max|u_dt - u_dt/2| (and w)."""
+    """Forward Euler with the step ``dt`` (``simulate(dt=...)``); error estimate 2 max|u_dt - u_dt/2| (and w)."""
     from .solvers import solve
 
-    try:
-        sol = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt)
-        half = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt / 2)
-    except ParameterError as exc:
-        raise (renamed(exc, "--dt") if exc.parameter == "dt" else exc) from None
+    sol = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt)
+    half = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt / 2)
     grid = np.linspace(0.0, t_end, 2001)
     (u1, w1), (u2, w2) = sol.at(grid), half.at(grid)
-    sol.error_estimate = 2.0 * max(float(np.max(np.abs(u1 - u2))), float(np.max(np.abs(w1 - w2))))
-    return sol
+    err = 2.0 * max(float(np.max(np.abs(u1 - u2))), float(np.max(np.abs(w1 - w2))))
+    return dataclasses.replace(sol, error_estimate=err)  # a Solution is frozen
 
 
 def _phase_curves(bc, traces) -> list:
@@ -169,10 +123,13 @@ def case_view(case, claim=None, evaluation=None, *, method: str = "reference", g
     violated quantity against its bound (the claim's ``violation_series`` hook,
     else the flat pair lhs / rhs).
     """
-    from .cases import OperatorCase
+    from .cases import OperatorCase, ProblemPair
 
     if isinstance(case, OperatorCase):
         view = _operator_view(case)
+    elif isinstance(case, ProblemPair):
+        view = _scenario_view(case.first, method, grid, dt)
+        view.notes.append("a pair of problems: the arrays show the first (the case file holds its partner)")
     else:
         view = _scenario_view(case, method, grid, dt)
     if claim is not None and evaluation is not None:
@@ -302,8 +259,8 @@ class ReplayOutcome:
             f"quantity: {self.claim.quantity or '?'}  bound: {self.claim.bound or '?'}",
             f"reference: lhs {ev.lhs:.10g}  rhs {ev.rhs:.10g}  violation {ev.violation:.6g}  "
             f"margin ratio {ev.margin_ratio:.6g}  error estimate {ev.error_estimate:.3g}",
-            f"stored:    lhs {_as_float(stored.get('lhs')):.10g}  rhs {_as_float(stored.get('rhs')):.10g}  "
-            f"margin ratio {_as_float(stored.get('margin_ratio')):.6g}",
+            f"stored:    lhs {_stored(stored, 'lhs'):.10g}  rhs {_stored(stored, 'rhs'):.10g}  "
+            f"margin ratio {_stored(stored, 'margin_ratio'):.6g}",
             f"certificate: {cert.detail}",
             "reproduces: yes (violation >= 100x the combined error estimate with both methods)"
             if self.reproduces else "reproduces: NO",
@@ -313,29 +270,34 @@ class ReplayOutcome:
         return out
 
 
+def _stored(evaluation: dict, key: str) -> float:
+    return decode_float_or_nan(evaluation.get(key), f"counterexample.evaluation.{key}")
+
+
 def replay(path) -> ReplayOutcome:
     """Re-solve a counterexample with both methods (``certification.certify``)."""
     from .certification import certify
+    from .claims.base import measure
 
     record, claim, case = load_counterexample(path)
-    ev = claim.evaluate(case, method="reference")
-    cert = certify(claim, case, ev)
+    ev = measure(claim, case, "reference")
+    cert = certify(claim, case)
     return ReplayOutcome(record, claim, case, ev, cert)
 
 
 def check_rrd_path(path) -> Path:
     p = Path(path)
     if p.suffix != ".rrd":
-        raise ParameterError("--rrd", "a file name ending in '.rrd'", str(p))
-    _check_writable(p, "--rrd")
+        raise ParameterError("rrd", "a file name ending in '.rrd'", str(p))
+    _check_writable(p, "rrd")
     return p
 
 
 def check_png_path(path) -> Path:
     p = Path(path)
     if p.suffix.lower() != ".png":
-        raise ParameterError("--png", "a file name ending in '.png'", str(p))
-    _check_writable(p, "--png")
+        raise ParameterError("png", "a file name ending in '.png'", str(p))
+    _check_writable(p, "png")
     return p
 
 
@@ -384,11 +346,11 @@ def write_replay_recording(outcome: ReplayOutcome, path, source) -> Path:
     from .report import counterexample_markdown
 
     p = check_rrd_path(path)
-    _ensure_parent(p, "--rrd")
+    _ensure_parent(p, "rrd")
     view = case_view(outcome.case, outcome.claim, outcome.evaluation)
     md = counterexample_markdown(outcome.record, replay_command=f"kpverify replay {source}",
                                  error_estimate=view.error_estimate, notes=view.notes)
-    return _naming("--rrd", write_view_recording, p, view, md)
+    return _naming("rrd", write_view_recording, p, view, md)
 
 
 # --------------------------------------------------------------------------- simulate
@@ -401,6 +363,8 @@ def load_scenario(path):
     data = load_json(path, "scenario")
     if isinstance(data, dict) and data.get("schema") == COUNTEREXAMPLE_SCHEMA:
         data = data.get("case")
+        if isinstance(data, dict) and data.get("type") == "pair":  # a pair of problems: its first
+            data = data.get("first")
         if not isinstance(data, dict) or data.get("type", "scenario") != "scenario":
             raise ParameterError("scenario", "a scenario (this counterexample's case is operator-level)", str(path))
     if not isinstance(data, dict):
@@ -451,14 +415,13 @@ class SimulationOutcome:
 
 
 def simulate(path, method: str = "reference", dt: float | None = None) -> SimulationOutcome:
-    """Solve a scenario file; ``dt`` (``--dt``, Euler only) fixes the Euler step (checked: K*L*dt < 2)."""
+    """Solve a scenario file; ``dt`` (Euler only) fixes the Euler step (checked: K*L*dt < 2)."""
     if method not in SIMULATE_METHODS:
-        raise ParameterError("--method", f"one of {SIMULATE_METHODS}", method)
+        raise ParameterError("method", f"one of {SIMULATE_METHODS}", method)
     if dt is not None:
         if method != "euler":
-            raise ParameterError("--dt", "--method euler with it (the reference solver picks its own steps)",
-                                 dt)
-        dt = finite_float("--dt", dt, positive=True)
+            raise ParameterError("dt", "method 'euler' with it (the reference solver picks its own steps)", dt)
+        dt = finite_float("dt", dt, positive=True)
     sc = load_scenario(path)
     return SimulationOutcome(sc, method, case_view(sc, method=method, dt=dt), dt)
 
@@ -469,7 +432,7 @@ def simulation_markdown(outcome: SimulationOutcome, source: str) -> str:
     for s in outcome.summary():
         lines.append(f"| {s['label']} | {s['u']:.6g} | {s['w']:.6g} | {s['e']:.6g} | {s['max_abs_e']:.6g} | "
                      f"{s['events']} | {s['error_estimate']:.3g} |")
-    lines += ["", "## Scenario", "", "```json", json_text(outcome.scenario.to_dict()).rstrip(), "```", ""]
+    lines += ["", "## Scenario", "", "```json", dumps(outcome.scenario.to_dict(), indent=2), "```", ""]
     return "\n".join(lines)
 
 
@@ -479,11 +442,11 @@ def write_simulation_outputs(outcome: SimulationOutcome, source: str, rrd=None, 
     written = []
     if rrd is not None:
         p = check_rrd_path(rrd)
-        _ensure_parent(p, "--rrd")
-        written.append(_naming("--rrd", write_view_recording, p, outcome.view, simulation_markdown(outcome, source)))
+        _ensure_parent(p, "rrd")
+        written.append(_naming("rrd", write_view_recording, p, outcome.view, simulation_markdown(outcome, source)))
     if png is not None:
         p = check_png_path(png)
-        _ensure_parent(p, "--png")
+        _ensure_parent(p, "png")
         title = f"simulate {Path(source).name} ({outcome.method})"
-        written.append(_naming("--png", plot_view, p, outcome.view, title=title))
+        written.append(_naming("png", plot_view, p, outcome.view, title=title))
     return written

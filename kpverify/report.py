@@ -8,10 +8,11 @@ markdown: a summary table first, then one section per claim.
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from dataclasses import dataclass, field
+
+from .jsonvalues import dumps
 
 VERDICTS = ("holds", "refuted", "inconclusive", "unfinished")
 _LIST_LIMIT = 12
@@ -57,7 +58,7 @@ def section_title(result) -> str:
 
 
 def _json_block(obj) -> list[str]:
-    return ["```json", json.dumps(obj, indent=2), "```"]
+    return ["```json", dumps(obj, indent=2), "```"]
 
 
 def _md_escape_cell(text: str) -> str:
@@ -130,6 +131,9 @@ def case_lines(case: dict) -> list[str]:
     """Bullet lines that state a case (scenario or operator-level) in words and numbers."""
     if not isinstance(case, dict):
         return [f"- case: {case}"]
+    if case.get("type") == "pair":  # kpverify.cases.ProblemPair: two problems, as nested lists
+        return [line for key in ("first", "partner")
+                for line in [f"- {key} problem:"] + ["  " + x for x in case_lines(case.get(key))]]
     if case.get("type") == "operator":
         t = case.get("t") or []
         horizon = f"[{num(t[0])}, {num(t[-1])}]" if t else "—"
@@ -188,6 +192,11 @@ def counterexample_words(record: dict) -> str:
     ev = record.get("evaluation") or {}
     if case.get("type") == "operator":
         what = f"For the operator {describe_object(case.get('operator'))} on two piecewise-linear inputs"
+    elif case.get("type") == "pair":
+        a, b = case.get("first") or {}, case.get("partner") or {}
+        what = (f"For (1/K) u' + H(u) = r with H the {describe_object(a.get('operator'))}, compared at r the "
+                f"{describe_object(a.get('signal'))}, K = {num(a.get('K'))} and at r the "
+                f"{describe_object(b.get('signal'))}, K = {num(b.get('K'))}")
     else:
         two = " from two initial states" if case.get("second") is not None else ""
         what = (f"For (1/K) u' + H(u) = r with H the {describe_object(case.get('operator'))}, "

@@ -26,7 +26,7 @@ from .signals import Constant, PiecewiseLinearSignal, SaturatingBurst, Sine, Ste
 __all__ = [
     "floats_in", "gains", "slopes", "pl_curves", "curve_pairs", "generalized_plays", "smooth_plays",
     "numerical_section_operators", "admissible_states", "constants", "steps", "sines", "pl_signals",
-    "triangle_waves", "bursts", "signals",
+    "triangle_waves", "bursts", "signals", "vector_states",
 ]
 
 
@@ -102,9 +102,11 @@ def curve_pairs(draw, *, lower: float | None = None, upper: float | None = None,
     """(gamma_l, gamma_r) piecewise linear with gamma_r <= gamma_l on a common knot grid.
 
     ``lower``/``upper`` confine both curves' values to [lower, upper] (saturating
-    curves, bounds attained).  ``touching`` True forces gamma_r = gamma_l at some
-    knot, False keeps a positive gap everywhere, None draws either (including
-    gamma_r = gamma_l everywhere: a single-valued H).
+    curves, bounds attained).  ``touching`` True sets a zero gap at one knot: there
+    gamma_r = gamma_l unless gamma_l (a running maximum) is held up by a larger gap
+    at an earlier knot, so about a third of these draws do not touch; False keeps a
+    positive gap everywhere, None draws either (including gamma_r = gamma_l
+    everywhere: a single-valued H).
     """
     if lower is not None and upper is not None:
         _check_range("lower", lower, "upper", upper)
@@ -289,3 +291,14 @@ def bursts(draw, limit_lo: float, limit_hi: float):
 def signals(lo: float, hi: float) -> st.SearchStrategy:
     """Any bounded Lipschitz input with values in [lo, hi] (constants, steps, sines, PL, triangles)."""
     return st.one_of(constants(lo, hi), steps(lo, hi), sines(lo, hi), pl_signals(lo, hi), triangle_waves(lo, hi))
+
+
+@st.composite
+def vector_states(draw, op, u0: float):
+    """Vector memory states: per element (``admissible_states``) or every element on gamma_r / gamma_l."""
+    kind = draw(st.sampled_from(["mixed", "all-right", "all-left"]))
+    cover(f"state:vector-{kind}")
+    if kind == "mixed":
+        return draw(admissible_states(op, u0))
+    ends = [e.admissible_interval(u0) for e in op.elements]
+    return np.asarray([lo if kind == "all-right" else hi for lo, hi in ends], dtype=float)

@@ -1,16 +1,11 @@
 """A deterministic meter of solver work, for search budgets that do not depend on the machine.
 
-A time budget makes the number of cases a search tries -- and so possibly its
-verdict -- depend on how loaded the machine is.  The engine instead budgets
-*work units*, charged by the solvers while a ``WorkMeter`` is active:
-
-* reference solver: 1 unit per evaluation of a closed-form piece (``Solution.nfev``);
-* dense output: 0.3 units per time point (``Solution.at``);
-* forward Euler: 0.2 units per step.
-
-The weights are the measured relative costs (about 45 us, 14 us and 9 us on the
-machine the profiles were calibrated on), so a unit is roughly 45 us of CPU; the
-count itself is exact and the same on every machine and in every process.
+A time budget would make the cases a search tries (and so possibly its verdict) depend on the
+machine's load; the engine budgets *work units* instead, charged by the solvers while a
+``WorkMeter`` is active: 1 unit per closed-form piece evaluation of the reference solver
+(``Solution.nfev``), 0.3 per dense-output point, 0.2 per Euler step -- the measured relative
+costs (about 45 us, 14 us and 9 us of CPU on the calibration machine).  The count is exact and
+the same on every machine and in every process.
 """
 
 from __future__ import annotations

@@ -50,11 +50,13 @@ def stored_counterexample(key: str):
 
 
 def check_holds(key: str, profile) -> None:
-    """Run the search; assert no certified or significant violation and that cases decided."""
+    """Run the search; assert no certified or significant violation, resting on ``claim.min_decided`` decided cases."""
     claim = CLAIMS[key]
     res = run_claim(claim, seed=SEED, **profile)
     assert res.verdict == "holds", f"{key}: {res.verdict}: {res.reason}"
-    assert res.decided > 0
+    assert res.decided >= claim.min_decided, (
+        f"{key}: 'holds' rests on {res.decided} decided cases of {res.cases}, fewer than the claim's "
+        f"min_decided = {claim.min_decided} (undecided: {res.undecided_reasons})")
 
 
 def check_refuted(key: str, profile) -> None:

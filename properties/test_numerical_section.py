@@ -1,6 +1,6 @@
 """Numerical section (Figs. 3-5) on the ILLUSTRATIVE MSMA-like model family (the paper's model is unpublished).
 
-Verdicts (see kpverify/claims/numerical_section.py for the readings):
+Verdicts (see kpverify/claims/numerical_section/ and docs/claims/numerical_section.md for the readings):
 * Fig. 3, exponential convergence to u2 with rate K s (rate ratio K2/K1): holds;
 * Fig. 4, e -> 0 for r -> R_inf (the Fig. 4 family by proof, eventually-constant inputs from the final
   state): holds;

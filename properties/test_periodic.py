@@ -1,6 +1,6 @@
 """Periodic-input theorem (the paper's Theorem 3.6): its statement and the steps of its proof.
 
-Verdicts (see kpverify/claims/periodic.py for the readings):
+Verdicts (readings: kpverify/claims/periodic/statements.py and docs/claims/periodic.md):
 * existence: refuted as stated (a proven drift rules out every periodic solution); holds with the repaired
   boundedness hypothesis, also for the numerical section's vector-memory models (decided cases: the Poincare
   iteration reaches a fixed point);
@@ -17,16 +17,17 @@ from conftest import check_holds, check_refuted
 
 
 def periodic_profile(profile, refuted: bool = False) -> dict:
-    """A fixed number of cases instead of the engine's time budget.
+    """A fixed number of cases instead of the engine's budgets.
 
-    These cases cost 0.05-1 s each (Poincare iterations and solves with the
-    reference solver, whose dense output is ~1 ms a point), so the quick
-    profile's budget would evaluate only a handful of them; a fixed number of
-    cases (a third of the profile's, at least 10, or 30 for refuted claims, whose
-    search stops at the first violation) keeps the verdicts reproducible.
+    These cases cost up to about 1 s each (Poincare iterations and solves with the
+    reference solver), so the quick profile's work budget would evaluate only a
+    handful of some claims; a fixed number of cases (a third of the profile's, at
+    least 20 -- so that a "holds" rests on ``claim.min_decided`` = 10 decided cases
+    although up to a third of the candidates stay undecided -- or 30 for refuted
+    claims, whose search stops at the first violation) keeps the verdicts reproducible.
     """
     n = profile["max_examples"]
-    return {"max_examples": max(30 if refuted else 10, n // 3), "time_budget": None}
+    return {"max_examples": max(30 if refuted else 20, n // 3), "time_budget": None}
 
 
 def holds(key, profile):

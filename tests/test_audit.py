@@ -287,6 +287,7 @@ def test_replay_that_does_not_reproduce_exits_1(audit, tmp_path):
     assert "reproduces: NO" in out
 
 
+@pytest.mark.slow
 def test_fail_on_refuted_with_workers_is_identical_to_serial(audit, tiny, tmp_path):
     rc, out, err = _run_cli(["audit", "--profile", tiny, "--claims", *KEYS, "--seed", str(SEED), "--out",
                              str(tmp_path), "--workers", "2", "--fail-on", "refuted"])
@@ -366,13 +367,13 @@ def test_a_claim_that_raises_is_reported_not_fatal(tiny, tmp_path):
 def test_bad_out_and_profile(tiny, tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
-    with pytest.raises(ParameterError, match="--out"):
+    with pytest.raises(ParameterError, match="^out:"):
         run_audit([_Broken()], profile=tiny, out=f / "sub")
-    with pytest.raises(ParameterError, match="--out"):
+    with pytest.raises(ParameterError, match="^out:"):
         run_audit([_Broken()], profile=tiny, out=f)
-    with pytest.raises(ParameterError, match="--profile"):
+    with pytest.raises(ParameterError, match="^profile:"):
         run_audit([_Broken()], profile="nope", out=tmp_path)
-    with pytest.raises(ParameterError, match="--workers"):
+    with pytest.raises(ParameterError, match="^workers:"):
         run_audit([_Broken()], profile=tiny, out=tmp_path, workers=0)
 
 

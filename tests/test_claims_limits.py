@@ -7,15 +7,18 @@ import math
 import numpy as np
 import pytest
 
+from kpverify import dynamics as D
 from kpverify.certification import certify
-from kpverify.claims import constant_input as ci
-from kpverify.claims import convergent_input as cv
+from kpverify.claims import constant_input, convergent_input
+from kpverify.claims.base import measure
+from kpverify.claims.constant_input.measurement import predicted_limit
+from kpverify.claims.constant_input.strategies import perturbed_state
 from kpverify.curves import PiecewiseLinear, TanhCurve
 from kpverify.operators import GeneralizedPlay, MSMAModel, Play, SaturatedPlay
 from kpverify.scenario import Scenario
 from kpverify.signals import Constant, PiecewiseLinearSignal, SaturatingBurst, Sine, Step, Sum
 
-CLAIMS = {c.key: c for c in ci.CLAIMS + cv.CLAIMS}
+CLAIMS = {c.key: c for c in constant_input.CLAIMS + convergent_input.CLAIMS}
 
 
 def plateau(a=0.0, b=1.0, c=1.0, shift=0.0):
@@ -33,73 +36,73 @@ def case(op, r, u0, w0, K=10.0, t_end=2.0, second=None):
 
 # --- u1, u2 and level sets ---------------------------------------------------------------------
 def test_u1_u2_of_a_play():
-    assert ci.u1_u2(Play(1.0), 0.5) == (-0.5, 1.5)
-    assert ci.equilibrium_interval(Play(1.0), 0.5) == (-0.5, 1.5)
+    assert D.u1_u2(Play(1.0), 0.5) == (-0.5, 1.5)
+    assert D.equilibrium_interval(Play(1.0), 0.5) == (-0.5, 1.5)
 
 
 def test_u1_u2_of_the_msma_model_at_R_2():
-    u1, u2 = ci.u1_u2(MSMAModel(), 2.0)
+    u1, u2 = D.u1_u2(MSMAModel(), 2.0)
     assert u1 == pytest.approx(14.0 / 3.0, abs=1e-12)
     assert u2 == pytest.approx(7.0, abs=1e-12)
 
 
 def test_level_sets_on_a_plateau_are_intervals():
     op = plateau(0.0, 1.0, 1.0)
-    assert ci.u1_u2(op, 1.0) == (1.0, 0.0)  # u1 > u2: the proof's interval [u1, u2] is empty
-    assert ci.equilibrium_interval(op, 1.0) == (0.0, 1.0)
+    assert D.u1_u2(op, 1.0) == (1.0, 0.0)  # u1 > u2: the proof's interval [u1, u2] is empty
+    assert D.equilibrium_interval(op, 1.0) == (0.0, 1.0)
 
 
 def test_missing_points_are_none():
     sp = SaturatedPlay(0.5, 0.0, 1.0)  # curves saturate at 1
-    assert ci.u1_u2(sp, 2.0) == (None, None)
+    assert D.u1_u2(sp, 2.0) == (None, None)
     tp = GeneralizedPlay(TanhCurve(0, 3, -1, 1), TanhCurve(0, 3, 1, 1))
-    assert ci.u1_u2(tp, 3.0) == (None, None)  # bound approached, never attained
-    u1, u2 = ci.u1_u2(tp, 1.5)
+    assert D.u1_u2(tp, 3.0) == (None, None)  # bound approached, never attained
+    u1, u2 = D.u1_u2(tp, 1.5)
     assert u1 == pytest.approx(-1.0, abs=1e-12) and u2 == pytest.approx(1.0, abs=1e-12)
 
 
 # --- the proven constant-input limit ------------------------------------------------------------
 def test_rest_at_w0_equal_R_is_an_exact_equilibrium():
-    lim = ci.constant_input_limit(Play(1.0), 0.5, 0.0, 0.5)
+    lim = D.constant_input_limit(Play(1.0), 0.5, 0.0, 0.5)
     assert lim.kind == "rest" and lim.value == 0.0
     sol = case(Play(1.0), Constant(0.5), 0.0, 0.5).solve()
     assert np.all(sol.u == 0.0)
 
 
 def test_limit_is_u1_from_above_and_u2_from_below():
-    down = ci.constant_input_limit(Play(1.0), 0.5, 0.0, 0.9)
-    up = ci.constant_input_limit(Play(1.0), 0.5, 0.0, -0.9)
+    down = D.constant_input_limit(Play(1.0), 0.5, 0.0, 0.9)
+    up = D.constant_input_limit(Play(1.0), 0.5, 0.0, -0.9)
     assert (down.kind, down.value, down.direction, down.slope) == ("point", -0.5, -1, 1.0)
     assert (up.kind, up.value, up.direction, up.slope) == ("point", 1.5, 1, 1.0)
 
 
 def test_saturated_play_below_R_drifts():
-    lim = ci.constant_input_limit(SaturatedPlay(0.5, 0.0, 1.0), 2.0, 0.0, 0.0)
+    lim = D.constant_input_limit(SaturatedPlay(0.5, 0.0, 1.0), 2.0, 0.0, 0.0)
     assert lim.kind == "diverge" and lim.value == math.inf
 
 
 def test_tanh_limit_is_the_zero_of_R_minus_gamma_r():
     tp = GeneralizedPlay(TanhCurve(0, 3, -1, 1), TanhCurve(0, 3, 1, 1))
-    lim = ci.constant_input_limit(tp, 1.5, 0.0, 0.2)
+    lim = D.constant_input_limit(tp, 1.5, 0.0, 0.2)
     assert lim.kind == "point" and lim.value == pytest.approx(1.0, abs=1e-12)
-    assert ci.constant_input_limit(tp, 3.0, 0.0, 0.2).kind == "diverge"  # sup 3 never attained
+    assert D.constant_input_limit(tp, 3.0, 0.0, 0.2).kind == "diverge"  # sup 3 never attained
 
 
 def test_msma_limits_depend_on_the_vector_state():
     m = MSMAModel()
-    assert ci.constant_input_limit(m, 2.0, 0.0, None).value == pytest.approx(7.0)  # all on gamma_r: U2
+    assert D.constant_input_limit(m, 2.0, 0.0, None).value == pytest.approx(7.0)  # all on gamma_r: U2
     top = [e.admissible_interval(12.0)[1] for e in m.elements]
-    assert ci.constant_input_limit(m, 2.0, 12.0, top).value == pytest.approx(14.0 / 3.0)  # all on gamma_l: U1
+    assert D.constant_input_limit(m, 2.0, 12.0, top).value == pytest.approx(14.0 / 3.0)  # all on gamma_l: U1
     # from u0 = 6.5 with every element on gamma_r (output 1.75 > R = 1.6) u stops at 4.2, not at U1 = 62/15
-    lim = ci.constant_input_limit(m, 1.6, 6.5, None)
+    lim = D.constant_input_limit(m, 1.6, 6.5, None)
     assert lim.value == pytest.approx(4.2, abs=1e-12)
-    assert ci.u1_u2(m, 1.6)[0] == pytest.approx(62.0 / 15.0, abs=1e-12)
+    assert D.u1_u2(m, 1.6)[0] == pytest.approx(62.0 / 15.0, abs=1e-12)
 
 
 def test_limit_from_a_state_within_error_of_rest_is_undecided():
-    kind, *_ , why = ci.limit_from_state(Play(1.0), 0.5, 0.0, 0.5 + 1e-12, 1e-9)
+    kind, *_ , why = D.limit_from_state(Play(1.0), 0.5, 0.0, 0.5 + 1e-12, 1e-9)
     assert kind == "undecided" and "direction" in why
-    kind, lo, hi, _ = ci.limit_from_state(Play(1.0), 0.5, 0.0, 0.9, 1e-9)
+    kind, lo, hi, _ = D.limit_from_state(Play(1.0), 0.5, 0.0, 0.9, 1e-9)
     assert kind == "point" and lo == pytest.approx(-0.5, abs=1e-15) and hi == pytest.approx(-0.5, abs=1e-15)
 
 
@@ -126,7 +129,7 @@ def test_repaired_predicts_rest_and_drift():
     rep = CLAIMS["constant-input-limit.repaired"]
     assert rep.evaluate(case(Play(1.0), Constant(0.5), 0.0, 0.5)).lhs == 0.0
     assert rep.evaluate(case(SaturatedPlay(0.5, 0.0, 1.0), Constant(2.0), 0.0, 0.0)).lhs == 0.0
-    assert ci.predicted_limit(SaturatedPlay(0.5, 0.0, 1.0), 2.0, 0.0, 0.0) == math.inf
+    assert predicted_limit(SaturatedPlay(0.5, 0.0, 1.0), 2.0, 0.0, 0.0) == math.inf
 
 
 def test_numerical_section_as_stated_violated_by_an_inner_state():
@@ -159,40 +162,40 @@ def test_stability_holds_away_from_rest_and_is_undecided_when_both_diverge():
     ev = rep.evaluate(case(Play(1.0), Constant(0.5), 0.0, 0.9, second=(0.3, 0.7)))
     assert ev.decided and ev.lhs == 0.0
     sp = SaturatedPlay(0.5, 0.0, 1.0)
-    ev = CLAIMS["constant-input-stability.as-stated"].evaluate(case(sp, Constant(2.0), 0.0, 0.0, second=(0.0, 1e-6)))
+    ev = measure(CLAIMS["constant-input-stability.as-stated"], case(sp, Constant(2.0), 0.0, 0.0, second=(0.0, 1e-6)))
     assert not ev.decided and "diverge" in ev.reason
 
 
 def test_perturbed_state_moves_u0_when_w0_is_on_gamma_l():
     # Play(1) at u0 = 0 with w0 = gamma_l(0) = 1: w0 + delta needs u0 + delta
-    assert ci.perturbed_state(Play(1.0), 0.0, 1.0, +1, 1e-6) == pytest.approx((1e-6, 1.0 + 1e-6))
+    assert perturbed_state(Play(1.0), 0.0, 1.0, +1, 1e-6) == pytest.approx((1e-6, 1.0 + 1e-6))
     flat = SaturatedPlay(0.5, 0.0, 1.0)  # at u0 = 5 both curves are flat at 1: no state above
-    assert ci.perturbed_state(flat, 5.0, 1.0, +1, 1e-6) is None
+    assert perturbed_state(flat, 5.0, 1.0, +1, 1e-6) is None
 
 
 # --- convergent inputs -----------------------------------------------------------------------------
 def test_constant_after():
-    assert cv.constant_after(Constant(1.0)) == 0.0
-    assert cv.constant_after(Step(1.0, 0.5, rise=0.2)) == pytest.approx(0.7)
-    assert cv.constant_after(PiecewiseLinearSignal([0, 1, 2], [0, 3, 1])) == 2.0
-    assert cv.constant_after(Sum([Step(1.0, 0.5, rise=0.2), PiecewiseLinearSignal([0, 1, 2], [0, 3, 1])])) == 2.0
-    assert cv.constant_after(Sine(1.0, 0.5, 1.0)) is None
-    assert cv.constant_after(PiecewiseLinearSignal([0, 1, 2], [0, 1, 0], period=2.0)) is None
+    assert D.constant_after(Constant(1.0)) == 0.0
+    assert D.constant_after(Step(1.0, 0.5, rise=0.2)) == pytest.approx(0.7)
+    assert D.constant_after(PiecewiseLinearSignal([0, 1, 2], [0, 3, 1])) == 2.0
+    assert D.constant_after(Sum([Step(1.0, 0.5, rise=0.2), PiecewiseLinearSignal([0, 1, 2], [0, 3, 1])])) == 2.0
+    assert D.constant_after(Sine(1.0, 0.5, 1.0)) is None
+    assert D.constant_after(PiecewiseLinearSignal([0, 1, 2], [0, 1, 0], period=2.0)) is None
 
 
 def test_burst_tail_is_monotone_below_the_limit():
     r = SaturatingBurst.paper_fig4()
-    tb = cv.burst_tail_start(r)
+    tb = D.burst_tail_start(r)
     assert tb is not None and 0.3 < tb < 2.0
     t = np.linspace(tb, 10.0, 20001)
     assert np.all(r.derivative(t) > 0) and np.all(r(t) < 2.0)
-    assert cv.burst_tail_start(SaturatingBurst(2.0, 0.0, 4.0, 0.2, 0.1, 0.3, 100.0)) == 0.0
-    assert cv.burst_tail_start(SaturatingBurst(-1.0, 0.1, 4.0, 0.2, 0.1, 0.3, 100.0)) is None
+    assert D.burst_tail_start(SaturatingBurst(2.0, 0.0, 4.0, 0.2, 0.1, 0.3, 100.0)) == 0.0
+    assert D.burst_tail_start(SaturatingBurst(-1.0, 0.1, 4.0, 0.2, 0.1, 0.3, 100.0)) is None
 
 
 def test_paper_fig4_omega_limit_is_u2_only():
     c = case(MSMAModel(), SaturatingBurst.paper_fig4(), 0.0, None, t_end=1.0)
-    om = cv.omega_limit(c)
+    om = D.omega_limit(c)
     assert om.kind == "point" and om.lo == pytest.approx(7.0, abs=1e-9) and om.hi == pytest.approx(7.0, abs=1e-9)
     ev = CLAIMS["convergent-input-limit.numerical-section"].evaluate(c)
     assert ev.violated and ev.lhs == pytest.approx(7.0 - 14.0 / 3.0, abs=1e-9)
@@ -201,7 +204,7 @@ def test_paper_fig4_omega_limit_is_u2_only():
 
 def test_eventually_constant_input_gives_a_single_point():
     c = case(Play(1.0), PiecewiseLinearSignal([0, 1], [2.0, 0.5]), 0.0, 0.0, t_end=1.0)
-    om = cv.omega_limit(c)
+    om = D.omega_limit(c)
     assert om.kind == "point" and om.mid == pytest.approx(-0.5)
     ev = CLAIMS["convergent-input-limit.as-stated"].evaluate(c)
     assert ev.violated and ev.lhs == pytest.approx(2.0)  # Hausdorff distance of {-0.5} to {-0.5, 1.5}
@@ -209,10 +212,10 @@ def test_eventually_constant_input_gives_a_single_point():
 
 
 def test_non_convergent_or_unprovable_inputs_are_undecided():
-    ev = CLAIMS["convergent-input-limit.as-stated"].evaluate(case(Play(1.0), Sine(0.5, 0.2, 1.0), 0.0, 0.0))
+    ev = measure(CLAIMS["convergent-input-limit.as-stated"], case(Play(1.0), Sine(0.5, 0.2, 1.0), 0.0, 0.0))
     assert not ev.decided and "limit" in ev.reason
     slow = SaturatingBurst(1.0, 0.2, 4.0, 0.2, 3.0, 0.3, 5.0)  # sigma = 3: no proven tail before t = 10
-    ev = CLAIMS["convergent-input-limit.as-stated"].evaluate(case(Play(1.0), slow, 0.0, 0.0, t_end=1.0))
+    ev = measure(CLAIMS["convergent-input-limit.as-stated"], case(Play(1.0), slow, 0.0, 0.0, t_end=1.0))
     assert not ev.decided and "tail" in ev.reason
 
 
@@ -228,3 +231,30 @@ def test_proof_interval_fails_on_a_plateau():
     assert CLAIMS["convergent-input-limit.repaired"].evaluate(case(op, Constant(1.0), 0.25, 1.0)).lhs == 0.0
     # Play(1): [u1, u2] = [-0.5, 1.5] is the equilibrium interval, no violation
     assert claim.evaluate(case(Play(1.0), Constant(0.5), 0.0, 0.5)).lhs == 0.0
+
+
+def test_omega_limit_solves_with_the_method_it_is_given():
+    c = case(Play(1.0), PiecewiseLinearSignal([0, 1], [2.0, 0.5]), 0.0, 0.0, t_end=1.0)
+    ref, ind = D.omega_limit(c, D.REFERENCE), D.omega_limit(c, D.INDEPENDENT)
+    assert ref.kind == ind.kind == "point" and ind.mid == pytest.approx(-0.5, abs=1e-3)
+    assert ref.error == float(D.solve_case(c, 0, D.REFERENCE).error_estimate)
+    assert ind.error == float(D.solve_case(c, 0, D.INDEPENDENT).error_estimate) != ref.error
+
+
+# --- the shared measurement helpers ----------------------------------------------------------------
+def test_measured_snaps_rounding_to_zero_and_encodes_non_finite_details():
+    from kpverify.claims.limit_measures import measured
+
+    ev = measured(1e-13, 0.0, details={"u_star": [math.nan, math.inf], "u1": None})
+    assert ev.lhs == 0.0 and ev.details == {"u_star": ["nan", "inf"], "u1": None}
+    assert measured(0.5, 1e-9).lhs == 0.5
+
+
+def test_limit_claim_texts_must_name_claim_texts():
+    from kpverify.claims.limit_measures import LimitClaim
+    from kpverify.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="texts"):
+        type("Bad", (LimitClaim,), {"texts": {"statment": "typo"}})
+    good = type("Good", (LimitClaim,), {"texts": {"statement": "s", "reading": "r"}})
+    assert (good.statement, good.reading, good.bound) == ("s", "r", "0")

@@ -1,11 +1,11 @@
 """Helpers and measurements of the operator-level claims and of the existence-uniqueness claim.
 
-Inequality (qw) and the Lipschitz remark (kpverify/claims/lipschitz_estimate.py):
+Inequality (qw) and the Lipschitz remark (kpverify/claims/lipschitz_estimate/):
 the exact refinement (both outputs linear between refined points), the local
 modulus of continuity against brute force, hand-made cases whose answer is known
 (equality, a deliberately too-small bound that must be violated by the measured
 amount, an interior maximum that the samples alone miss).  Existence-uniqueness
-(kpverify/claims/existence_uniqueness.py): the first-order check on synthetic
+(kpverify/claims/existence_uniqueness/): the first-order check on synthetic
 error sequences (holds / violated / undecided) and on a problem solved exactly.
 """
 
@@ -22,6 +22,12 @@ from kpverify import strategies as S
 from kpverify.cases import OperatorCase
 from kpverify.claims import existence_uniqueness as EU
 from kpverify.claims import lipschitz_estimate as LE
+from kpverify.claims.base import Undecided
+from kpverify.claims.existence_uniqueness import convergence as EC
+from kpverify.claims.existence_uniqueness import steps as ES
+from kpverify.claims.lipschitz_estimate import measurement as LM
+from kpverify.claims.lipschitz_estimate import refinement as LR
+from kpverify.claims.lipschitz_estimate import strategies as LS
 from kpverify.curves import PiecewiseLinear, TanhCurve
 from kpverify.operators import GeneralizedPlay, MSMAModel, Play, PrandtlIshlinskii
 from kpverify.scenario import Scenario
@@ -54,7 +60,7 @@ def test_refinement_inserts_knot_crossings_and_finds_an_interior_maximum():
     g = PiecewiseLinear([0.0, 1.0, 2.0], [0.0, 0.0, 2.0])
     op = single(g)
     c = case(op, [0.0, 1.0], [0.0, 2.0], [0.5, 2.5], window=(0, 1))
-    m = LE.Measurement(c, "reference")
+    m = LM.Measurement(c, "reference")
     # u1 = 2t crosses the knots 1 (t = 1/2); u2 = 0.5 + 2t crosses 1 (t = 1/4) and 2 (t = 3/4)
     assert np.allclose(m.t, [0.0, 0.25, 0.5, 0.75, 1.0])
     assert m.u1[2] == 1.0 and m.u2[1] == 1.0 and m.u2[3] == 2.0  # break values exact
@@ -71,7 +77,7 @@ def test_refinement_inserts_knot_crossings_and_finds_an_interior_maximum():
 def test_refinement_inserts_the_time_the_curve_reaches_the_held_value():
     op = Play(0.5)  # gamma_l = u + 0.5, gamma_r = u - 0.5
     c = case(op, [0.0, 1.0], [0.0, 2.0], [0.0, 2.0], w01=0.5, w02=-0.5)
-    m = LE.Measurement(c, "reference")
+    m = LM.Measurement(c, "reference")
     # input 1 holds w = 0.5 until gamma_r(2t) = 2t - 0.5 = 0.5, i.e. t = 1/2 (u = 1)
     assert 0.5 in m.t.tolist()
     assert m.u1[m.t.tolist().index(0.5)] == 1.0
@@ -81,16 +87,16 @@ def test_refinement_inserts_the_time_the_curve_reaches_the_held_value():
 def test_dense_refinement_keeps_samples():
     t = np.array([0.0, 1.0, 3.0])
     u = np.array([0.0, 2.0, -1.0])
-    T, U1, U2, orig = LE.dense_refinement(t, u, u, per_interval=4)
+    T, U1, U2, orig = LR.dense_refinement(t, u, u, per_interval=4)
     assert T.size == 9 and np.array_equal(T[orig], t) and np.array_equal(U1[orig], u)
     assert np.allclose(np.interp(T, t, u), U1)
 
 
 @st.composite
 def pl_operator_cases(draw):
-    ops = st.one_of(S.generalized_plays(), LE.steep_plays(), S.numerical_section_operators())
+    ops = st.one_of(S.generalized_plays(), LS.steep_plays(), S.numerical_section_operators())
     op = draw(ops)
-    t, u1, u2 = draw(LE.input_pair(op, -3.0, 6.0, n_max=8))
+    t, u1, u2 = draw(LS.input_pair(op, -3.0, 6.0, n_max=8))
     w01 = draw(S.admissible_states(op, u1[0]))
     w02 = draw(S.admissible_states(op, u2[0]))
     return case(op, t, u1, u2, w01, w02)
@@ -100,7 +106,7 @@ def pl_operator_cases(draw):
 @given(pl_operator_cases())
 def test_outputs_are_linear_between_refined_points(c):
     """The refinement claim itself: at the midpoint of every refined interval both outputs are the average."""
-    m = LE.Measurement(c, "reference")
+    m = LM.Measurement(c, "reference")
     op = c.build()
     for u, w0, out in ((m.u1, c.w01, m.out1), (m.u2, c.w02, m.out2)):
         mid_u = 0.5 * (u[:-1] + u[1:])
@@ -117,9 +123,9 @@ def test_outputs_are_linear_between_refined_points(c):
 @SETTINGS
 @given(pl_operator_cases())
 def test_exact_max_dominates_a_dense_sample(c):
-    m = LE.Measurement(c, "reference")
+    m = LM.Measurement(c, "reference")
     op = c.build()
-    T, U1, U2, _ = LE.dense_refinement(c.t, c.u1, c.u2, per_interval=200)
+    T, U1, U2, _ = LR.dense_refinement(c.t, c.u1, c.u2, per_interval=200)
     dense = np.max(np.abs(np.asarray(op.apply(U1, c.w01)) - np.asarray(op.apply(U2, c.w02))))
     assert float(np.max(m.D)) >= dense - 1e-9 * (1 + op.lipschitz * np.max(np.abs(U1)))
 
@@ -127,8 +133,8 @@ def test_exact_max_dominates_a_dense_sample(c):
 @SETTINGS
 @given(pl_operator_cases())
 def test_reference_and_stream_agree(c):
-    a = LE.Measurement(c, "reference")
-    b = LE.Measurement(c, "independent")
+    a = LM.Measurement(c, "reference")
+    b = LM.Measurement(c, "independent")
     assert np.array_equal(a.t, b.t)
     assert np.allclose(a.out1, b.out1, rtol=0, atol=1e-12 * (1 + np.max(np.abs(a.out1))))
     assert np.allclose(a.W2, b.W2, rtol=0, atol=1e-12 * (1 + np.max(np.abs(a.W2))))
@@ -137,8 +143,8 @@ def test_reference_and_stream_agree(c):
 def test_stream_and_reference_element_states_for_vector_memory():
     op = MSMAModel()
     u = np.array([0.0, 4.0, 1.0, 9.0, 5.0])
-    out_r, W_r = LE.states_reference(op, u, None)
-    out_s, W_s = LE.states_stream(op, u, None)
+    out_r, W_r = LM.states_reference(op, u, None)
+    out_s, W_s = LM.states_stream(op, u, None)
     assert W_r.shape == (5, 3)
     assert np.allclose(W_r, W_s) and np.allclose(out_r, out_s)
     assert np.allclose(out_r, op.offset + W_r @ op.weights)
@@ -153,7 +159,7 @@ def test_stream_and_reference_element_states_for_vector_memory():
 @given(S.pl_curves(), S.floats_in(0.0, 6.0), S.floats_in(0.05, 8.0))
 def test_pl_modulus_matches_brute_force(curve, h, M):
     exact = curve.modulus(h, M)
-    brute = LE.brute_force_modulus(curve, h, M)
+    brute = LM.brute_force_modulus(curve, h, M)
     assert exact >= brute - 1e-12 * (1 + abs(brute))
     # the grid spacing 2M/4000 bounds what the brute force can miss
     assert exact <= brute + curve.lipschitz * 2 * M / 4000 + 1e-12
@@ -164,7 +170,7 @@ def test_modulus_hand_computed():
     assert g.modulus(0.5, 3.0) == pytest.approx(1.0)
     assert g.modulus(0.5, 1.2) == pytest.approx(0.4)  # [-M, M] only reaches 1.2
     assert g.modulus(5.0, 3.0) == pytest.approx(2.0)
-    sq = LE.sqrt_proxy(1.0, 0.0, 0.0)
+    sq = LS.sqrt_proxy(1.0, 0.0, 0.0)
     # window [-h/2, h/2] around the cusp: 2 sqrt(h/2) at the knots h/2 = 1e-k
     assert sq.modulus(2e-4, 5.0) == pytest.approx(2 * math.sqrt(1e-4), rel=1e-12)
     assert sq.lipschitz == pytest.approx(1e4, rel=1e-9)
@@ -174,17 +180,17 @@ def test_modulus_hand_computed():
 @given(S.floats_in(0.01, 4.0), S.floats_in(0.1, 6.0), S.floats_in(-2.0, 2.0), S.floats_in(0.2, 3.0))
 def test_tanh_modulus_matches_brute_force(h, M, c, width):
     f = TanhCurve(0.0, 2.0, c, width)
-    assert f.modulus(h, M) == pytest.approx(LE.brute_force_modulus(f, h, M), abs=f.lipschitz * 2 * M / 4000 + 1e-12)
+    assert f.modulus(h, M) == pytest.approx(LM.brute_force_modulus(f, h, M), abs=f.lipschitz * 2 * M / 4000 + 1e-12)
 
 
 def test_element_moduli_zero_step_and_zero_M():
     op = Play(0.2)
-    assert LE.element_moduli([op], 0.0, 0.0).tolist() == [0.0]
-    assert LE.element_moduli([op], 0.3, 1.0).tolist() == [pytest.approx(0.3)]
+    assert LM.element_moduli([op], 0.0, 0.0).tolist() == [0.0]
+    assert LM.element_moduli([op], 0.3, 1.0).tolist() == [pytest.approx(0.3)]
 
 
 def test_fast_tanh_agrees_with_tanh():
-    f, g = LE.FastTanhCurve(-1.0, 2.0, 0.3, 0.7), TanhCurve(-1.0, 2.0, 0.3, 0.7)
+    f, g = LS.FastTanhCurve(-1.0, 2.0, 0.3, 0.7), TanhCurve(-1.0, 2.0, 0.3, 0.7)
     xs = np.linspace(-5, 5, 101)
     assert np.allclose([f(float(x)) for x in xs], g(xs), rtol=0, atol=1e-15)
     assert f.to_dict() == g.to_dict()
@@ -204,8 +210,8 @@ def test_qw_equality_case_and_a_too_small_modulus_is_violated(monkeypatch):
     # lhs = |2 - 3| = 1, h = 0.5, m_M(0.5) = 2 * 0.5 = 1: equality
     assert ev.lhs == pytest.approx(1.0) and ev.rhs == pytest.approx(1.0) and not ev.violated
     assert ev.details["h"] == pytest.approx(0.5) and ev.details["M"] == pytest.approx(1.5)
-    orig = LE.element_moduli
-    monkeypatch.setattr(LE, "element_moduli", lambda el, h, M: 0.9 * orig(el, h, M))
+    orig = LM.element_moduli
+    monkeypatch.setattr(LM, "element_moduli", lambda el, h, M: 0.9 * orig(el, h, M))
     ev = claim.evaluate(c)
     assert ev.violated
     assert ev.lhs == pytest.approx(1.0) and ev.rhs == pytest.approx(0.9)
@@ -229,7 +235,7 @@ def test_qw_window_and_inserted_t1():
     ev = LE.CLAIMS[0].evaluate(c)
     assert ev.details["t1"] == 2.0 and ev.details["start_term"] == 0.0
     assert ev.lhs == pytest.approx(0.5) and ev.rhs == pytest.approx(0.5)
-    t, u1, u2, i1 = LE.insert_point(np.array([0.0, 1.0]), np.array([0.0, 1.0]), np.array([0.0, 2.0]), 0, 0.25)
+    t, u1, u2, i1 = LS.insert_point(np.array([0.0, 1.0]), np.array([0.0, 1.0]), np.array([0.0, 2.0]), 0, 0.25)
     assert i1 == 1 and t.tolist() == [0.0, 0.25, 1.0] and u2.tolist() == [0.0, 0.5, 2.0]
 
 
@@ -244,8 +250,8 @@ def test_vector_qw_bound_is_attained_by_a_pi_operator(monkeypatch):
     assert claim.variant == "numerical-section"
     ev = claim.evaluate(c)
     assert ev.lhs == pytest.approx(1.5 * 0.3) and ev.rhs == pytest.approx(1.5 * 0.3) and not ev.violated
-    orig = LE.element_moduli
-    monkeypatch.setattr(LE, "element_moduli", lambda el, h, M: 0.5 * orig(el, h, M))
+    orig = LM.element_moduli
+    monkeypatch.setattr(LM, "element_moduli", lambda el, h, M: 0.5 * orig(el, h, M))
     ev = claim.evaluate(c)
     assert ev.violated and ev.rhs == pytest.approx(0.5 * 1.5 * 0.3)
 
@@ -295,20 +301,20 @@ def test_operator_lipschitz_numerical_uses_reported_constant():
 def test_smooth_curves_report_the_sampling_gap():
     op = GeneralizedPlay(TanhCurve(0.0, 2.0, -0.5, 0.3), TanhCurve(0.0, 2.0, 0.5, 0.3))
     c = case(op, [0.0, 1.0], [-2.0, 2.0], [-2.0, 2.5])
-    m = LE.Measurement(c, "reference")
-    assert not m.exact and m.t.size == LE.DENSE + 1
+    m = LM.Measurement(c, "reference")
+    assert not m.exact and m.t.size == LR.DENSE + 1
     ev = LE.CLAIMS[0].evaluate(c)
     assert ev.error_estimate == m.rounding  # the sampled max is a lower bound: a violation would be real
     gap = ev.details["sampling_gap"]
     assert 0 <= gap < 0.5 and not ev.violated
     # a finer sample stays within the reported gap
-    T, U1, U2, _ = LE.dense_refinement(c.t, c.u1, c.u2, per_interval=5000)
+    T, U1, U2, _ = LR.dense_refinement(c.t, c.u1, c.u2, per_interval=5000)
     fine = float(np.max(np.abs(op.apply(U1) - op.apply(U2))))
     assert ev.lhs - 1e-12 <= fine <= ev.lhs + gap + 1e-12
 
 
 def test_envelope_bound():
-    assert LE.envelope_bound(np.array([0.0]), np.array([1.0]), np.array([0.5]), np.array([0.5]))[0] == 0.5
+    assert LR.envelope_bound(np.array([0.0]), np.array([1.0]), np.array([0.5]), np.array([0.5]))[0] == 0.5
 
 
 @settings(deadline=None, max_examples=10, derandomize=True, database=None)
@@ -327,59 +333,59 @@ def test_strategies_draw_valid_cases(data):
 
 
 def test_first_order_check_holds_on_first_order_errors():
-    ev = EU.first_order_check([1e-3, 5e-4, 2.5e-4], 1e-12)
+    ev = EC.first_order_check([1e-3, 5e-4, 2.5e-4], 1e-12)
     assert not ev.violated and ev.details["observed_order"] == pytest.approx(1.0)
     assert ev.margin_ratio == pytest.approx(0.25 / 4 ** -0.8, rel=1e-6)
 
 
 def test_first_order_check_is_violated_when_errors_do_not_decrease():
     # what two solutions would look like: Euler converging to another trajectory
-    ev = EU.first_order_check([1e-3, 1e-3, 1e-3], 1e-12)
+    ev = EC.first_order_check([1e-3, 1e-3, 1e-3], 1e-12)
     assert ev.violated
     assert ev.lhs - ev.rhs == pytest.approx(1e-3 * (1 - 4 ** -0.8) - 100e-12)
     # order 0.7 < 0.8 is violated too, order 0.9 is not
-    assert EU.first_order_check([1.0, 0, 4 ** -0.7], 0.0).violated
-    assert not EU.first_order_check([1.0, 0, 4 ** -0.9], 0.0).violated
+    assert EC.first_order_check([1.0, 0, 4 ** -0.7], 0.0).violated
+    assert not EC.first_order_check([1.0, 0, 4 ** -0.9], 0.0).violated
 
 
 def test_first_order_check_errors_at_rounding_level_do_not_count():
-    ev = EU.first_order_check([1e-13, 1e-13, 2e-13], 1e-13)
+    ev = EC.first_order_check([1e-13, 1e-13, 2e-13], 1e-13)
     assert not ev.violated and ev.margin_ratio < 0.1
 
 
 def test_first_order_check_undecided_without_an_error_estimate():
-    ev = EU.first_order_check([1e-3, 5e-4, 2.5e-4], math.inf)
-    assert not ev.decided and "not finite" in ev.reason
+    with pytest.raises(Undecided, match="not finite"):
+        EC.first_order_check([1e-3, 5e-4, 2.5e-4], math.inf)
 
 
 def test_horizon_and_steps():
-    assert EU.horizon(1.0, 1.0) == EU.T_MAX
-    assert EU.horizon(100.0, 2.0) == pytest.approx(EU.DYN / 200.0)
-    assert EU.horizon(1.0, 1.0, 1e-3) == pytest.approx(EU.N_MAX * 1e-3 / EU.RESOLVE)
+    assert ES.horizon(1.0, 1.0) == ES.T_MAX
+    assert ES.horizon(100.0, 2.0) == pytest.approx(ES.DYN / 200.0)
+    assert ES.horizon(1.0, 1.0, 1e-3) == pytest.approx(ES.N_MAX * 1e-3 / ES.RESOLVE)
     r = Step(1.0, 0.1, rise=1e-3, initial=0.0)
-    assert EU.signal_time_scale(r) == pytest.approx(1e-3)
-    assert EU.signal_time_scale(Constant(2.0)) == math.inf
-    assert EU.signal_time_scale(Sine(0.0, 1.0, 10.0, 0.0)) == pytest.approx(0.2)
-    sc = Scenario.make(Play(0.5), r, K=1.0, u0=0.0, t_end=EU.horizon(1.0, 1.0, 1e-3))
-    n = EU.coarse_steps(sc)
-    assert n == EU.N_MAX and sc.t_end / n <= 1e-3 / EU.RESOLVE * (1 + 1e-12)
+    assert ES.signal_time_scale(r) == pytest.approx(1e-3)
+    assert ES.signal_time_scale(Constant(2.0)) == math.inf
+    assert ES.signal_time_scale(Sine(0.0, 1.0, 10.0, 0.0)) == pytest.approx(0.2)
+    sc = Scenario.make(Play(0.5), r, K=1.0, u0=0.0, t_end=ES.horizon(1.0, 1.0, 1e-3))
+    n = ES.coarse_steps(sc)
+    assert n == ES.N_MAX and sc.t_end / n <= 1e-3 / ES.RESOLVE * (1 + 1e-12)
 
 
 def test_shortest_regime_and_resolving_steps():
     from kpverify.solvers.solution import Event
 
-    assert EU.shortest_regime([0.5, 0.7, 1.5], 2.0) == pytest.approx(0.2)
-    assert EU.shortest_regime([], 2.0) == math.inf
+    assert ES.shortest_regime([0.5, 0.7, 1.5], 2.0) == pytest.approx(0.2)
+    assert ES.shortest_regime([], 2.0) == math.inf
     sc = Scenario.make(Play(0.5), Constant(1.0), K=1.0, u0=0.0, t_end=2.0)
-    assert EU.coarse_steps(sc) == EU.N_COARSE
+    assert ES.coarse_steps(sc) == ES.N_COARSE
     events = [Event(0.5, "turn", 0, 0), Event(0.51, "piece", 0, 0), Event(0.6, "signal", 0, 0)]
     # a 0.01 regime needs h <= 0.01 / PHASES; signal events do not count
-    assert EU.coarse_steps(sc, events) == math.ceil(2.0 * EU.PHASES / 0.01 - 1e-9)
+    assert ES.coarse_steps(sc, events) == math.ceil(2.0 * ES.PHASES / 0.01 - 1e-9)
 
 
 def test_settled_mask():
     t = np.linspace(0.0, 1.0, 11)
-    keep = EU.settled_mask(t, [0.25, 0.9], 0.2)
+    keep = EC.settled_mask(t, [0.25, 0.9], 0.2)
     # (0.25, 0.45] and (0.9, 1.1] are left out
     assert t[~keep].tolist() == pytest.approx([0.3, 0.4, 1.0])
 
@@ -396,10 +402,10 @@ def test_a_switch_just_before_the_end_is_not_read_as_non_convergence():
                        w0=np.array([1.0, 1.0, -1.0]), t_end=2.0)
     ref = sc.solve(0)
     assert any(2.0 - ev.t < 0.008 for ev in ref.events)
-    times, (u1, u2, u3), _, h = EU.euler_sequence(sc)
+    times, (u1, u2, u3), _, h = EC.euler_sequence(sc)
     u_ref, _ = ref.at(times)
     E = [float(np.max(np.abs(u - u_ref))) for u in (u1, u2, u3)]
-    assert EU.first_order_check(E, 1e-11).violated  # all points, no mask: a false alarm
+    assert EC.first_order_check(E, 1e-11).violated  # all points, no mask: a false alarm
     for method in ("reference", "independent"):
         ev = EU.CLAIMS[1].evaluate(sc, method)
         assert ev.decided and not ev.violated
@@ -422,15 +428,22 @@ def test_existence_on_an_exactly_solvable_problem():
 def test_existence_measurement_sees_a_wrong_reference(monkeypatch):
     """A reference trajectory off by up to 1e-2 (a second solution) must be reported as a violation."""
     sc = Scenario.make(Play(0.5), Constant(1.0), K=2.0, u0=0.0, w0=-0.5, t_end=2.0)
-    sol = sc.solve(0, "reference")
-    real_at = sol.at
 
-    def shifted(times):
-        u, w = real_at(times)
-        return u + 1e-2 * np.minimum(np.asarray(times), 1.0), w
+    class Shifted:
+        """The reference solution with u shifted by up to 1e-2 (Solution is frozen: a proxy)."""
 
-    sol.at = shifted
-    monkeypatch.setattr(Scenario, "solve", lambda self, which=0, method="reference", **kw: sol)
+        def __init__(self, sol):
+            self.sol = sol
+
+        def __getattr__(self, name):
+            return getattr(self.sol, name)
+
+        def at(self, times):
+            u, w = self.sol.at(times)
+            return u + 1e-2 * np.minimum(np.asarray(times), 1.0), w
+
+    real = EC.solve_case
+    monkeypatch.setattr(EC, "solve_case", lambda *a, **kw: Shifted(real(*a, **kw)))
     ev = EU.CLAIMS[0].evaluate(sc, "reference")
     assert ev.violated
     assert ev.details["E_h/4"] == pytest.approx(1e-2, rel=0.3)
@@ -442,8 +455,8 @@ def test_existence_strategies_respect_the_step_budget(data):
     for claim in EU.CLAIMS:
         sc = data.draw(claim.cases())
         op, r = sc.build()
-        n = EU.coarse_steps(sc)
+        n = ES.coarse_steps(sc)
         assert 7 * n <= 2e5
-        assert sc.t_end <= EU.T_MAX
-        assert sc.K * op.lipschitz * sc.t_end / n <= EU.DYN / EU.N_COARSE * (1 + 1e-9)
-        assert sc.t_end / n <= EU.signal_time_scale(r) / EU.RESOLVE * (1 + 1e-9)
+        assert sc.t_end <= ES.T_MAX
+        assert sc.K * op.lipschitz * sc.t_end / n <= ES.DYN / ES.N_COARSE * (1 + 1e-9)
+        assert sc.t_end / n <= ES.signal_time_scale(r) / ES.RESOLVE * (1 + 1e-9)

@@ -7,9 +7,15 @@ import math
 import numpy as np
 import pytest
 
+from kpverify import dynamics as D
 from kpverify.claims import CLAIMS
-from kpverify.claims import periodic as P
-from kpverify.curves import PiecewiseLinear
+from kpverify.claims.base import Undecided, measure
+from kpverify.claims.periodic import CLAIMS as PERIODIC_CLAIMS
+from kpverify.claims.periodic import horizons
+from kpverify.claims.periodic.horizons import iterate
+from kpverify.claims.periodic.measurement import largest_increase
+from kpverify.curves import PiecewiseLinear, TanhCurve
+from kpverify.dynamics.frozen import frozen_range
 from kpverify.operators import GeneralizedPlay, MSMAModel, Play, SaturatedPlay
 from kpverify.scenario import Scenario
 from kpverify.signals import PiecewiseLinearSignal, Sine
@@ -33,59 +39,42 @@ TRIANGLE = PiecewiseLinearSignal([0.0, 0.5, 1.0], [-1.0, 1.0, -1.0], period=1.0)
 # --- helpers ------------------------------------------------------------------------------------
 def test_largest_increase():
     t = np.arange(6.0)
-    inc, tv = P.largest_increase(t, np.array([2.0, 1.0, 1.5, -3.0, 0.5, 0.0]))
+    inc, tv = largest_increase(t, np.array([2.0, 1.0, 1.5, -3.0, 0.5, 0.0]))
     # |d| = 2, 1, 1.5, 3, 0.5, 0: running min 2, 1, 1, 1, 0.5, 0 -> increase 2 at t = 3
     assert inc == pytest.approx(2.0) and tv == 3.0
-    assert P.largest_increase(t, np.array([3.0, 2.0, 2.0, 1.0, 0.0, 0.0]))[0] == 0.0
-
-
-def test_state_distance_scalar_and_vector():
-    assert P.state_distance((1.0, 0.5), (0.0, 0.25)) == 1.0
-    assert P.state_distance((1.0, np.array([0.0, 3.0])), (1.0, np.array([0.0, 1.0]))) == 2.0
-
-
-def test_frozen_band_and_excursion_of_the_play():
-    assert P.frozen_band(Play(1.0), 0.0) == pytest.approx((-1.0, 1.0))
-    lo, hi = P.frozen_excursion(SIN, 1.0, 0.0)  # U(t) = 0.3 (1 - cos t)
-    assert lo == pytest.approx(0.0, abs=1e-9) and hi == pytest.approx(0.6, abs=1e-6)
-    assert P.mean_of(SIN) == pytest.approx(0.0, abs=1e-15)
-
-
-def test_invariant_box():
-    assert P.invariant_box(Play(1.0), SIN, 0.0) == pytest.approx((-1.3, 1.3))
-    assert P.invariant_box(SaturatedPlay(0.5, 0.0, 1.0), Sine(2.0, 0.5, 1.0), 0.0) is None
+    assert largest_increase(t, np.array([3.0, 2.0, 2.0, 1.0, 0.0, 0.0]))[0] == 0.0
 
 
 def test_state_at_is_exact_for_vector_memory():
     op = MSMAModel()
     r = Sine(1.1, 1.0, TWO_PI, -math.pi / 2)
-    run = P.advance(op, r, 10.0, (1.0, None), 2.0)
+    run = D.advance(op, r, 10.0, (1.0, None), 2.0)
     u_half, s_half = run.state_at(1.0)
-    direct = P.advance(op, r, 10.0, (1.0, None), 1.0)
+    direct = D.advance(op, r, 10.0, (1.0, None), 1.0)
     assert u_half == pytest.approx(direct.x_end[0], abs=1e-9)
     assert np.allclose(s_half, direct.x_end[1], atol=1e-9)
 
 
 def test_iteration_converges_for_a_linear_H():
-    it = P.iterate_poincare(linear_H(), Sine(0.5, 1.0, 2.0), 5.0, (3.0, 6.0))
+    it = iterate(linear_H(), Sine(0.5, 1.0, 2.0), 5.0, (3.0, 6.0))
     assert it.kind == "periodic"
-    v = P.verify_periodic(linear_H(), Sine(0.5, 1.0, 2.0), 5.0, it.state)
+    v = D.verify_periodic(linear_H(), Sine(0.5, 1.0, 2.0), 5.0, it.state)
     assert v.periodic
 
 
 def test_frozen_orbits_of_the_play_are_periodic():
     for u0 in (-1.0, -0.3, 0.4):
-        v = P.verify_periodic(Play(1.0), SIN, 1.0, (u0, 0.0))
+        v = D.verify_periodic(Play(1.0), SIN, 1.0, (u0, 0.0))
         assert v.periodic and v.residual <= v.tol
-    v = P.verify_periodic(Play(1.0), SIN, 1.0, (0.0, 0.5))
+    v = D.verify_periodic(Play(1.0), SIN, 1.0, (0.0, 0.5))
     assert not v.periodic
 
 
 def test_the_wide_band_play_has_an_exact_3T_periodic_solution():
     op = wide_band_play()
-    it = P.iterate_poincare(op, TRIANGLE, 2.0, (1.05, 1.0), n_max=20, t_horizon=20.0)
+    it = iterate(op, TRIANGLE, 2.0, (1.05, 1.0), n_max=20, t_horizon=20.0)
     assert it.kind == "subharmonic" and it.order == 3
-    v = P.verify_periodic(op, TRIANGLE, 2.0, it.state, 3)
+    v = D.verify_periodic(op, TRIANGLE, 2.0, it.state, 3)
     assert v.periodic and v.step > 1.0
 
 
@@ -97,54 +86,54 @@ def sc(op, r, K, x, t_end, second=None):
 def test_existence_refuted_by_drift():
     op = SaturatedPlay(0.5, 0.0, 1.0)
     r = Sine(2.0, 0.5, 1.0)
-    ev = CLAIMS["periodic-existence.as-stated"].evaluate(sc(op, r, 1.0, (0.0, 0.0), TWO_PI))
+    ev = measure(CLAIMS["periodic-existence.as-stated"], sc(op, r, 1.0, (0.0, 0.0), TWO_PI))
     assert ev.violated and ev.lhs == pytest.approx(TWO_PI * 1.0, rel=1e-9)
 
 
 def test_existence_holds_for_the_play_continuum_and_undecided_for_a_slow_transient():
     claim = CLAIMS["periodic-existence.as-stated"]
-    ev = claim.evaluate(sc(Play(1.0), SIN, 1.0, (0.0, 0.0), TWO_PI))
+    ev = measure(claim, sc(Play(1.0), SIN, 1.0, (0.0, 0.0), TWO_PI))
     assert ev.decided and not ev.violated
-    ev = claim.evaluate(sc(Play(1.0), SIN, 1.0, (0.0, 0.5), TWO_PI))
+    ev = measure(claim, sc(Play(1.0), SIN, 1.0, (0.0, 0.5), TWO_PI))
     assert not ev.decided
 
 
 def test_uniqueness_refuted_by_the_play_continuum():
     case = sc(Play(1.0), SIN, 1.0, (-0.5, 0.0), TWO_PI, second=(0.2, 0.0))
-    ev = CLAIMS["periodic-uniqueness.as-stated"].evaluate(case)
+    ev = measure(CLAIMS["periodic-uniqueness.as-stated"], case)
     assert ev.violated and ev.lhs == pytest.approx(0.7)
-    ev_ind = CLAIMS["periodic-uniqueness.as-stated"].evaluate(case, "independent")
+    ev_ind = measure(CLAIMS["periodic-uniqueness.as-stated"], case, "independent")
     assert ev_ind.violated
     # the weakened conclusion holds there: the periodic output is w = 0 for both
-    ev = CLAIMS["periodic-uniqueness.repaired"].evaluate(case)
+    ev = measure(CLAIMS["periodic-uniqueness.repaired"], case)
     assert ev.decided and not ev.violated and ev.lhs <= 1e-12
     # a candidate that is not periodic leaves the case undecided
     not_periodic = sc(Play(1.0), SIN, 1.0, (0.0, 0.5), TWO_PI, second=(0.2, 0.0))
-    ev = CLAIMS["periodic-uniqueness.as-stated"].evaluate(not_periodic)
+    ev = measure(CLAIMS["periodic-uniqueness.as-stated"], not_periodic)
     assert not ev.decided
 
 
 def test_uniqueness_holds_for_a_linear_H():
     op, r, K = linear_H(), Sine(0.5, 1.0, 2.0), 5.0
-    xa = P.iterate_poincare(op, r, K, (3.0, 6.0)).state
-    xb = P.iterate_poincare(op, r, K, (-2.0, -4.0)).state
-    ev = CLAIMS["periodic-uniqueness-single-valued.repaired"].evaluate(sc(op, r, K, xa, r.period, second=xb))
+    xa = iterate(op, r, K, (3.0, 6.0)).state
+    xb = iterate(op, r, K, (-2.0, -4.0)).state
+    ev = measure(CLAIMS["periodic-uniqueness-single-valued.repaired"], sc(op, r, K, xa, r.period, second=xb))
     assert ev.decided and not ev.violated
 
 
 def test_all_solutions_literal_and_asymptotic():
     claim = CLAIMS["periodic-all-solutions.as-stated"]
-    assert claim.evaluate(sc(Play(1.0), SIN, 1.0, (0.0, 0.5), TWO_PI)).violated
-    assert not claim.evaluate(sc(Play(1.0), SIN, 1.0, (0.0, 0.0), TWO_PI)).violated
+    assert measure(claim, sc(Play(1.0), SIN, 1.0, (0.0, 0.5), TWO_PI)).violated
+    assert not measure(claim, sc(Play(1.0), SIN, 1.0, (0.0, 0.0), TWO_PI)).violated
     asym = CLAIMS["periodic-all-solutions.repaired"]
     # linear H: converges to the periodic solution -> decided, holds
-    ev = asym.evaluate(sc(linear_H(), Sine(0.5, 1.0, 2.0), 5.0, (3.0, 6.0), math.pi))
+    ev = measure(asym, sc(linear_H(), Sine(0.5, 1.0, 2.0), 5.0, (3.0, 6.0), math.pi))
     assert ev.decided and not ev.violated
     # the wide-band play from the state after a peak: an exact 3T-periodic solution
-    ev = asym.evaluate(sc(wide_band_play(), TRIANGLE, 2.0, (1.05, 1.0), 12.0))
+    ev = measure(asym, sc(wide_band_play(), TRIANGLE, 2.0, (1.05, 1.0), 12.0))
     assert ev.violated and ev.details["order"] == 3
     # the play's slow drift toward the continuum: undecided
-    ev = asym.evaluate(sc(Play(1.0), SIN, 1.0, (0.0, 0.5), 2 * TWO_PI))
+    ev = measure(asym, sc(Play(1.0), SIN, 1.0, (0.0, 0.5), 2 * TWO_PI))
     assert not ev.decided
 
 
@@ -152,31 +141,31 @@ def test_contraction_and_monotonicity_fail_with_memory_hold_without():
     r0 = PiecewiseLinearSignal([0.0, 1.0], [0.0, 0.0], period=1.0)
     case = sc(Play(1.0), r0, 1.0, (0.0, 0.5), 3.0, second=(0.0, -0.5))
     for key in ("periodic-contraction.as-stated", "monotonicity-step.as-stated", "poincare-nonexpansive.as-stated"):
-        ev = CLAIMS[key].evaluate(case)
+        ev = measure(CLAIMS[key], case)
         assert ev.violated, key
-    ev = CLAIMS["periodic-contraction.as-stated"].evaluate(case, "independent")
+    ev = measure(CLAIMS["periodic-contraction.as-stated"], case, "independent")
     assert ev.violated
     lin = sc(linear_H(), Sine(0.5, 1.0, 2.0), 5.0, (3.0, 6.0), math.pi, second=(-2.0, -4.0))
     for key in ("periodic-contraction.repaired", "monotonicity-step.repaired"):
-        ev = CLAIMS[key].evaluate(lin)
+        ev = measure(CLAIMS[key], lin)
         assert ev.decided and not ev.violated, key
 
 
 def test_ordered_contraction_holds_with_memory():
     case = sc(Play(1.0), SIN, 1.0, (0.5, 0.5), 3 * TWO_PI, second=(0.0, -0.5))
-    ev = CLAIMS["periodic-ordered-contraction.repaired"].evaluate(case)
+    ev = measure(CLAIMS["periodic-ordered-contraction.repaired"], case)
     assert ev.decided and not ev.violated
 
 
 def test_stability_refuted_by_same_u0_other_memory():
     # u_p frozen at w = 0 (periodic); u from the same u0 with memory w0 = 0.9 drifts away
     case = sc(Play(1.0), SIN, 1.0, (0.0, 0.0), 2 * TWO_PI, second=(0.0, 0.9))
-    ev = CLAIMS["periodic-stability.as-stated"].evaluate(case)
+    ev = measure(CLAIMS["periodic-stability.as-stated"], case)
     assert ev.violated and ev.details["initial_gap"] == 0.0
-    ev = CLAIMS["periodic-lyapunov-stability.as-stated"].evaluate(case)
+    ev = measure(CLAIMS["periodic-lyapunov-stability.as-stated"], case)
     assert ev.violated
     # not periodic u_p: undecided
-    ev = CLAIMS["periodic-stability.as-stated"].evaluate(sc(Play(1.0), SIN, 1.0, (0.0, 0.5), TWO_PI, second=(0.0, 0.0)))
+    ev = measure(CLAIMS["periodic-stability.as-stated"], sc(Play(1.0), SIN, 1.0, (0.0, 0.5), TWO_PI, second=(0.0, 0.0)))
     assert not ev.decided
 
 
@@ -184,29 +173,64 @@ def test_periodic_output_is_not_unique_for_a_wide_band_play():
     # gamma_{l,r} = 20 (u +- 0.5), triangle -1 -> 1 -> -1 of period 1, K = 3: a frozen orbit w = 0 and an orbit
     # that touches both curves (reached from the state just after a peak) are both T-periodic
     op = wide_band_play(20.0, 0.5)
-    lo, hi, m = P.frozen_range(op, TRIANGLE, 3.0)
+    lo, hi, m = frozen_range(op, TRIANGLE, 3.0)
     assert lo <= hi and m == pytest.approx(0.0, abs=1e-15)
-    it = P.iterate_poincare(op, TRIANGLE, 3.0, (0.5 + 1 / 20, 1.0))
+    it = iterate(op, TRIANGLE, 3.0, (0.5 + 1 / 20, 1.0))
     assert it.kind == "periodic"
     case = sc(op, TRIANGLE, 3.0, (lo, m), 1.0, second=it.state)
-    ev = CLAIMS["periodic-uniqueness.repaired"].evaluate(case)
+    ev = measure(CLAIMS["periodic-uniqueness.repaired"], case)
     assert ev.violated and ev.lhs > 0.5
-    assert CLAIMS["periodic-uniqueness.as-stated"].evaluate(case).violated
+    assert measure(CLAIMS["periodic-uniqueness.as-stated"], case).violated
 
 
 def test_edge_of_the_continuum_escapes():
     # Play(0.5), r = sin(2 pi t), K = 2: u0 = lower edge of the frozen continuum; pushed outward by 0.1 the
     # solution's memory freezes below mean r and u drifts away: deviation well above max(1, L) delta
     op, r = Play(0.5), Sine(0.0, 1.0, TWO_PI)
-    lo, hi, m = P.frozen_range(op, r, 2.0)
+    lo, hi, m = frozen_range(op, r, 2.0)
     u = lo - 0.1
     case = sc(op, r, 2.0, (lo, m), 3.0, second=(u, op.left(u)))
-    ev = CLAIMS["periodic-lyapunov-stability.as-stated"].evaluate(case)
+    ev = measure(CLAIMS["periodic-lyapunov-stability.as-stated"], case)
     assert ev.violated and ev.details["gain"] > 3.0
-    assert CLAIMS["periodic-stability.as-stated"].evaluate(case).violated
+    assert measure(CLAIMS["periodic-stability.as-stated"], case).violated
 
 
-def test_euler_pair_separates_the_error_of_u():
+def test_the_independent_method_separates_the_error_of_u():
     op = wide_band_play(20.0, 0.5)
-    run = P.advance(op, TRIANGLE, 3.0, (0.55, 1.0), 1.0, "independent")
+    run = D.advance(op, TRIANGLE, 3.0, (0.55, 1.0), 1.0, "independent")
     assert 0 < run.err_u <= run.err
+
+
+def test_undecided_cases_raise_undecided():
+    not_periodic = sc(Play(1.0), SIN, 1.0, (0.0, 0.5), TWO_PI, second=(0.2, 0.0))
+    with pytest.raises(Undecided, match="not T-periodic"):
+        CLAIMS["periodic-uniqueness.as-stated"].evaluate(not_periodic)
+    with pytest.raises(Undecided, match="not T-periodic"):
+        CLAIMS["periodic-stability.as-stated"].evaluate(not_periodic)
+    ev = measure(CLAIMS["periodic-uniqueness.as-stated"], not_periodic)
+    assert not ev.decided and ev.reason == "a candidate state is not T-periodic" and len(ev.details["tols"]) == 2
+
+
+def test_iterate_applies_the_smooth_curve_limits(monkeypatch):
+    calls = []
+    monkeypatch.setattr(horizons, "iterate_poincare", lambda *a, **kw: calls.append(kw))
+    tanh = GeneralizedPlay(TanhCurve(-1.0, 1.0, -0.5, 1.0), TanhCurve(-1.0, 1.0, 0.5, 1.0))
+    horizons.iterate(tanh, SIN, 1.0, (0.0, 0.0))
+    horizons.iterate(Play(1.0), SIN, 1.0, (0.0, 0.0), n_max=3)
+    assert calls[0] == {"n_max": horizons.N_MAX_SMOOTH, "m_max": horizons.M_MAX,
+                        "t_horizon": horizons.T_MAX_HORIZON_SMOOTH}
+    assert calls[1] == {"n_max": 3, "m_max": horizons.M_MAX, "t_horizon": horizons.T_MAX_HORIZON}
+
+
+def test_horizons():
+    assert horizons.finite_horizon(1.0) == 3.0 and horizons.finite_horizon(2.0) == 4.0
+    assert horizons.finite_horizon(7.0) == 7.0  # at least one period
+    assert horizons.iteration_horizon(1.0) == 12.0 and horizons.iteration_horizon(8.0) == 16.0
+
+
+def test_every_claim_states_its_hypotheses_as_checks():
+    keys = [c.key for c in PERIODIC_CLAIMS]
+    assert len(keys) == 21 and len(set(keys)) == 21
+    for claim in PERIODIC_CLAIMS:
+        assert claim.checks, claim.key
+        assert claim.statement and claim.hypotheses and claim.reading and claim.quantity, claim.key

@@ -166,3 +166,52 @@ def test_figures_without_the_module_says_not_implemented(monkeypatch, tmp_path, 
     monkeypatch.setitem(sys.modules, "kpverify.figures", None)  # import fails as if the module did not exist
     assert main(["figures", "--out", str(tmp_path)]) == 3
     assert "not implemented" in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------- API parameter names -> options
+
+
+def test_errors_name_the_api_parameter_and_the_cli_the_option(tmp_path, capsys):
+    """The library names ``workers``, ``out``, ``dt``; each command reports the option that set it."""
+    from kpverify.cli import OPTIONS, as_typed
+    from kpverify.errors import ParameterError, ParameterTypeError
+    from kpverify.executors import check_workers
+
+    with pytest.raises(ParameterError) as info:
+        check_workers(0)
+    assert str(info.value) == "workers: expected an integer >= 1, got 0"
+    for cmd in ("audit", "sweep"):
+        assert str(as_typed(info.value, cmd)) == "--workers: expected an integer >= 1, got 0"
+        assert main([cmd, "--workers", "0"]) == 2
+        assert capsys.readouterr().err == f"kpverify {cmd}: error: --workers: expected an integer >= 1, got 0\n"
+    typed = as_typed(ParameterTypeError("dt", "a real number", "x"), "simulate")
+    assert isinstance(typed, ParameterTypeError) and typed.parameter == "--dt" and typed.expected == "a real number"
+    unchanged = ParameterError("K", "a number > 0", -1.0)
+    assert as_typed(unchanged, "simulate") is unchanged and as_typed(unchanged, "sweep").parameter == "--K"
+    for options in OPTIONS.values():
+        assert all(name.isidentifier() and option.startswith("--") for name, option in options.items())
+
+
+def test_no_option_names_below_the_cli():
+    """Library code names API parameters; only kpverify/cli.py spells options (``"--..."`` strings)."""
+    import re
+
+    import kpverify
+
+    root = Path(kpverify.__file__).parent
+    found = []
+    for path in sorted(root.rglob("*.py")):
+        if path.name == "cli.py" and path.parent == root:
+            continue
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            if re.search(r"""["']--[a-z]""", line):
+                found.append(f"{path.relative_to(root)}:{n}: {line.strip()}")
+    assert found == []
+
+
+def test_dt_without_euler_on_the_command_line(tmp_path, capsys):
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(SCENARIO))
+    assert main(["simulate", str(path), "--dt", "0.01"]) == 2
+    assert capsys.readouterr().err == ("kpverify simulate: error: --dt: expected --method euler with it (the reference "
+                                       "solver picks its own steps), got 0.01\n")

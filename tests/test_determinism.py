@@ -22,13 +22,17 @@ from kpverify.cli import main
 
 KEYS = ["constant-input-limit.as-stated", "convergent-input-proof-interval.as-stated",
         "periodic-existence.repaired", "lipschitz-estimate.as-stated"]
+#: real audit runs (subprocesses, fork pool, dask): the slow subset
+pytestmark = pytest.mark.slow
+
 USER_CLAIMS = '''
 import numpy as np
 from hypothesis import strategies as st
 from kpverify import MSMAModel, strategies as S
 from kpverify.claims.base import Claim, Evaluation
-from kpverify.claims.common import solve_case, trajectory
+from kpverify.dynamics import solve_case, trajectory
 from kpverify.scenario import Scenario
+
 
 LIMIT = 0.5  # a module constant: shipped to dask workers with the class (pickled by value)
 
@@ -167,12 +171,13 @@ def test_work_cache_charges_a_hit_what_the_computation_cost():
 def test_a_claims_work_does_not_depend_on_what_ran_before_it_in_the_process():
     """The Fig. 5 claims share memoised Poincare iterations; a warm cache must not shrink a claim's work."""
     from kpverify.claims import CLAIMS
-    from kpverify.claims import numerical_section as ns
+    from kpverify.claims.numerical_section import fig3
+    from kpverify.dynamics import passages, poincare
     from kpverify.engine import PROFILES, run_claim
 
     keys = ["fig5-below-amplitude.numerical-section", "fig5-monotone-in-gain.numerical-section"]
     settings = PROFILES["quick"]
-    for cache in (ns._CANDIDATES, ns._PASSAGES, ns._FIG3_MEMO):
+    for cache in (poincare._ITERATIONS, passages._PASSAGES, fig3._EVALUATIONS):
         cache.clear()
     cold = run_claim(CLAIMS[keys[0]], seed=5, **settings)
     run_claim(CLAIMS[keys[1]], seed=5, **settings)

@@ -119,6 +119,7 @@ def test_process_pool_dead_worker_fails_only_its_task():
         assert dict(ex.imap_unordered(_square, [2])) == {0: 4}  # the pool goes on with a replacement worker
 
 
+@pytest.mark.slow
 def test_process_pool_closing_the_generator_stops_the_workers():
     ex = ProcessExecutor(2)
     gen = ex.imap_unordered(_sleep, [0.0, 30.0, 30.0, 30.0])
@@ -172,6 +173,7 @@ _SCRIPT = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["processes", "dask"])
 def test_ctrl_c_to_the_process_group_stops_the_workers(tmp_path, kind):
     """SIGINT to the whole process group (a terminal's Ctrl-C): workers ignore it, the parent stops them."""
@@ -204,6 +206,7 @@ def test_ctrl_c_to_the_process_group_stops_the_workers(tmp_path, kind):
     assert _wait_dead(pids, 10.0) == []
 
 
+@pytest.mark.slow
 def test_parent_killed_idle_workers_exit(tmp_path):
     script = tmp_path / "orphan.py"
     script.write_text(textwrap.dedent("""
@@ -227,7 +230,7 @@ def test_parent_killed_idle_workers_exit(tmp_path):
 def test_bad_workers(workers):
     with pytest.raises(ParameterError) as ei:
         make_executor(workers)
-    assert ei.value.parameter == "--workers"
+    assert ei.value.parameter == "workers"
 
 
 def test_bad_kind_and_scheduler_strings():
@@ -237,31 +240,31 @@ def test_bad_kind_and_scheduler_strings():
     for bad in ("", "   ", 5):
         with pytest.raises(ParameterError) as ei:
             make_executor(scheduler=bad)
-        assert ei.value.parameter == "--scheduler"
+        assert ei.value.parameter == "scheduler"
     with pytest.raises(ParameterError) as ei:
         make_executor(2, scheduler="tcp://127.0.0.1:8786", kind="processes")
-    assert ei.value.parameter == "--scheduler"
+    assert ei.value.parameter == "scheduler"
 
 
 def test_without_distributed(monkeypatch):
-    import kpverify.executors as ex_mod
+    import kpverify.executors.choose as ex_mod
 
     monkeypatch.setattr(ex_mod, "distributed_available", lambda: False)
     with make_executor(2) as ex:  # auto falls back to the fork pool
         assert ex.kind == "processes"
     with pytest.raises(ParameterError) as ei:
         make_executor(2, kind="dask")
-    assert ei.value.parameter == "--workers" and ei.value.expected == DASK_MISSING
+    assert ei.value.parameter == "workers" and ei.value.expected == DASK_MISSING
     with pytest.raises(ParameterError) as ei:
         make_executor(scheduler="tcp://127.0.0.1:8786")
-    assert ei.value.parameter == "--scheduler" and "pip install '.[distributed]'" in str(ei.value)
+    assert ei.value.parameter == "scheduler" and "pip install '.[distributed]'" in str(ei.value)
 
 
 def test_unreachable_scheduler(monkeypatch):
     pytest.importorskip("distributed")
     import socket
 
-    import kpverify.executors as ex_mod
+    import kpverify.executors.dask_cluster as ex_mod
 
     with socket.socket() as s:  # a free loopback port: nothing listens there
         s.bind(("127.0.0.1", 0))
@@ -271,7 +274,7 @@ def test_unreachable_scheduler(monkeypatch):
         t0 = time.monotonic()
         with pytest.raises(ParameterError) as ei:
             make_executor(scheduler=addr)
-        assert ei.value.parameter == "--scheduler" and ei.value.expected == SCHEDULER_EXPECTED
+        assert ei.value.parameter == "scheduler" and ei.value.expected == SCHEDULER_EXPECTED
         assert addr in str(ei.value)
         assert time.monotonic() - t0 < 8
 
@@ -282,7 +285,7 @@ def test_a_port_that_is_not_a_scheduler(monkeypatch):
     import gc
     import socket
 
-    import kpverify.executors as ex_mod
+    import kpverify.executors.dask_cluster as ex_mod
 
     monkeypatch.setattr(ex_mod, "CONNECT_TIMEOUT_S", 1.0)
     with socket.socket() as srv:
@@ -291,7 +294,7 @@ def test_a_port_that_is_not_a_scheduler(monkeypatch):
         addr = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
         with pytest.raises(ParameterError) as ei:
             make_executor(scheduler=addr)
-    assert ei.value.parameter == "--scheduler" and addr in str(ei.value)
+    assert ei.value.parameter == "scheduler" and addr in str(ei.value)
     t0 = time.monotonic()
     gc.collect()  # the half-built Client's __del__ would wait 2 x timeout on a dead loop
     assert time.monotonic() - t0 < 1.0
@@ -326,6 +329,7 @@ def test_modules_to_ship_skips_installed_and_kpverify(tmp_path, monkeypatch):
 # --------------------------------------------------------------------------- dask (one LocalCluster on loopback)
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_same_results(dask_executor):
     ex = dask_executor
     assert ex.kind == "dask" and ex.workers == 2 and "127.0.0.1" in ex.description
@@ -339,12 +343,13 @@ def test_dask_local_cluster_same_results(dask_executor):
     assert isinstance(fail, TaskFailure) and fail.summary.startswith("ValueError: three") and "_square" in fail.traceback
 
 
+@pytest.mark.slow
 def test_dask_item_the_workers_cannot_unpickle_fails_its_task_not_the_run(dask_executor, tmp_path, monkeypatch):
     """A class from a module the workers cannot import, not shipped by value: the task fails (it used to
     kill the workers' connections inside dask's comm layer and hang the run)."""
     import importlib.util
 
-    import kpverify.executors as executors
+    import kpverify.executors.dask_cluster as executors
 
     (tmp_path / "only_here.py").write_text("class Thing:\n    def __init__(self, v):\n        self.v = v\n")
     spec = importlib.util.spec_from_file_location("kpverify_test_only_here_mod", tmp_path / "only_here.py")
@@ -358,6 +363,7 @@ def test_dask_item_the_workers_cannot_unpickle_fails_its_task_not_the_run(dask_e
     assert _plain(dask_executor.imap_unordered(_square, ITEMS)) == EXPECTED  # the cluster is still usable
 
 
+@pytest.mark.slow
 def test_dask_connects_to_a_scheduler_address(dask_executor):
     """``--scheduler ADDRESS``: a second client on the running cluster's scheduler."""
     addr = dask_executor.cluster.scheduler_address
@@ -367,6 +373,7 @@ def test_dask_connects_to_a_scheduler_address(dask_executor):
     assert dask_executor.cluster.status.name == "running"  # closing that client leaves the cluster alone
 
 
+@pytest.mark.slow
 def test_dask_closing_the_generator_closes_its_cluster():
     pytest.importorskip("distributed")
     ex = make_executor(2, kind="dask")

@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 from kpverify import MSMAModel
-from kpverify.figures import GAINS, fig3_case, fig5_slopes, linear_prediction, run_figures
+from kpverify.dynamics import steady_state
+from kpverify.figures import GAINS, fig3_case, fig5_case, fig5_slopes, linear_prediction, run_figures
+from kpverify.signals import Sine
 
 PNGS = ("fig3a_error.png", "fig3b_log_error.png", "fig4a_input.png", "fig4b_error.png",
         "fig5a_max_error.png", "fig5b_error_1hz.png")
@@ -72,22 +74,33 @@ def test_fig3_slope_from_the_solution_agrees():
 def test_fig5_steady_state_is_reported(quick_run):
     out, _, res = quick_run
     assert res["fig5"], res["notes"]
+    assert res["fig5_max_periods"] == 10
     for c in res["fig5"]:
-        for st in (c["at_5_periods"], c["final"]):
-            for key in ("max_abs_e_last", "max_abs_e_prev", "d_max_abs_e", "d_w_sup", "d_u_period"):
-                assert math.isfinite(st[key])
-            assert st["d_max_abs_e"] == pytest.approx(abs(st["max_abs_e_last"] - st["max_abs_e_prev"]), abs=1e-15)
-        assert c["periods"] >= 5
-        assert isinstance(c["settled"], bool)
-        if c["settled"]:
-            assert c["final"]["d_max_abs_e"] <= 1e-6 and abs(c["final"]["d_u_period"]) <= 1e-6
-        assert 0.0 < c["max_abs_e"] <= 2.1  # |e| <= max|r| + sup H bound is far; r in [0.1, 2.1], H in [0, 3]
-        assert c["error_estimate_5"] < 1e-6
+        assert isinstance(c["settled"], bool) and 0 <= c["periods"] <= 10
+        if c["settled"]:  # a verified orbit: residual within tolerance, max|e| with a small rigorous error
+            assert c["residual"] <= c["tol"] and c["order"] >= 1 and 0 < c["max_abs_e_error"] < 1e-6
+            assert 0.0 < c["max_abs_e"] <= 2.1  # |e| <= max|r| + sup H bound is far; r in [0.1, 2.1], H in [0, 3]
+            assert c["plot_periods"] >= min(c["periods"] + c["order"], 20)  # the time plot reaches the orbit
+        else:  # no orbit within the budget: no steady-state value
+            assert c["max_abs_e"] == "nan" and c["periods"] == 10 and "period budget" in c["reason"]
     md = (out / "figures.md").read_text()
-    assert "Steady state" in md and "d max abs e (last 2)" in md
-    # 1 Hz, K = 50 is periodic from the first period on (cf. the full run in docs/figures.md)
+    assert "dynamics.steady_state" in md and "residual / tolerance" in md
+    # 1 Hz, K = 50 is periodic after 2 periods (cf. the full run in docs/figures.md)
     c = next(c for c in res["fig5"] if c["hz"] == 1.0 and c["K"] == 50.0)
-    assert c["settled"] and c["periods"] == 5 and c["max_abs_e"] == pytest.approx(0.716681743, abs=1e-8)
+    assert c["settled"] and c["periods"] == 2 and c["max_abs_e"] == pytest.approx(0.716681743, abs=1e-8)
+    # the quick budget of 10 periods is too short for 1 Hz, K = 10 (it needs about 13): the verdict says so
+    assert "NOT DECIDED" in res["assessment"]["fig5"] and "1 Hz/K=10" in res["assessment"]["fig5"]
+
+
+def test_fig5_case_is_the_dynamics_steady_state():
+    """The figures read the dynamics layer: fig5_case is dynamics.steady_state of Sine.paper_fig5(f), bit for bit."""
+    op = MSMAModel()
+    c = fig5_case(op, 0.1, 10.0, max_periods=30)
+    orbit = steady_state(op, Sine.paper_fig5(0.1), 10.0, 0.0, None, 30)
+    assert orbit.established and c["settled"]
+    assert (c["max_abs_e"], c["max_abs_e_error"], c["order"], c["periods"], c["residual"], c["tol"]) == (
+        orbit.M, orbit.err, orbit.order, orbit.periods, orbit.residual, orbit.tol)
+    assert c["plot_periods"] == max(5, c["periods"] + c["order"]) and c["_plot"]["t"][-1] == c["plot_periods"] * 10.0
 
 
 def test_linear_prediction_band():

@@ -21,6 +21,9 @@ from jsondiff import json_diff
 from kpverify.audit import AUDIT_SCHEMA_VERSION, strip_timing
 from kpverify.cli import main
 
+#: real audit runs (subprocesses, fork pool, dask): the slow subset
+pytestmark = pytest.mark.slow
+
 CLAIM_KEYS = [
     "constant-input-limit.as-stated", "convergent-input-limit.as-stated", "lipschitz-estimate.as-stated",
     "operator-lipschitz.as-stated", "constant-input-limit.repaired", "periodic-existence.repaired",

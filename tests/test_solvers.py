@@ -37,10 +37,20 @@ def raises_naming(exc_type, name, fn, *args, **kw):
 # ---------------------------------------------------------------------------------------------
 # Solution fields
 # ---------------------------------------------------------------------------------------------
+#: options that make each method cheap in these tests
+CHEAP = {"reference": {}, "euler": {"dt": 1e-3}, "euler-halving": {"dt": 1e-3}}
+
+
+def test_methods_table():
+    assert set(METHODS) == set(CHEAP)
+    for name, cls in METHODS.items():
+        assert cls.name == name and isinstance(cls.options, dict)
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_solution_fields(method):
     r = Sine(0.0, 1.0, OMEGA)
-    sol = solve(Play(0.5), r, K=10.0, u0=0.0, t_end=2.0, method=method, dt=1e-3)
+    sol = solve(Play(0.5), r, K=10.0, u0=0.0, t_end=2.0, method=method, **CHEAP[method])
     assert isinstance(sol, Solution)
     assert sol.method == method and sol.K == 10.0
     assert sol.success and sol.status == 0 and isinstance(sol.message, str) and sol.message
@@ -56,9 +66,12 @@ def test_solution_fields(method):
     if method == "reference":
         assert 0 < sol.error_estimate < 1e-8
         assert sol.events and all(isinstance(e, Event) for e in sol.events)
-    else:
+    elif method == "euler":
         assert math.isnan(sol.error_estimate) and sol.events == []
         np.testing.assert_allclose(np.diff(sol.t), 1e-3, rtol=1e-9)
+    else:  # the h/2 run of the step-halving pair, h = dt
+        assert 0 < sol.error_estimate_u <= sol.error_estimate < 1e-1 and sol.events == []
+        np.testing.assert_allclose(np.diff(sol.t), 5e-4, rtol=1e-9)
 
 
 def test_vector_state_solution():
@@ -113,7 +126,7 @@ def test_at_scalar_and_empty():
 @pytest.mark.parametrize("times", [[2.1], [-0.1], [0.5, 3.0], [0.1, math.nan], [math.inf]])
 @pytest.mark.parametrize("method", METHODS)
 def test_at_outside_horizon_names_times(times, method):
-    sol = play_on_sine(method=method, dt=1e-3)
+    sol = play_on_sine(method=method, **CHEAP[method])
     raises_naming(ParameterError, "times", sol.at, times)
 
 
@@ -216,6 +229,35 @@ def test_bad_method_operator_signal():
     raises_naming(ParameterTypeError, "r", solve, Play(0.5), 1.0, **GOOD)
     raises_naming(ParameterTypeError, "r", solve, Play(0.5), lambda t: 1.0, **GOOD)
     raises_naming(ParameterError, "error_estimate", solve, Play(0.5), Constant(1.0), error_estimate="exact", **GOOD)
+
+
+@pytest.mark.parametrize("method,option", [("reference", "dt"), ("reference", "max_steps"), ("euler", "error_estimate"),
+                                           ("euler-halving", "allow_unstable"), ("euler", "tol")])
+def test_options_a_method_does_not_use_are_rejected(method, option):
+    kw = dict(GOOD, method=method)
+    kw[option] = 1e-3
+    raises_naming(ParameterError, option, solve, Play(0.5), Constant(1.0), **kw)
+
+
+def test_solution_is_immutable_and_declares_its_estimates():
+    import dataclasses
+
+    sol = solve(Play(0.5), Sine(0.0, 1.0, OMEGA), K=10.0, u0=0.0, t_end=1.0)
+    assert sol.error_kind == "budget" and sol.error_estimate_u == sol.error_estimate
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        sol.error_estimate = 0.0
+    sens = solve(Play(0.5), Sine(0.0, 1.0, OMEGA), K=10.0, u0=0.0, t_end=1.0, error_estimate="sensitivity")
+    assert sens.error_kind == "sensitivity" and sens.error_estimate >= sol.error_estimate
+    half = solve(Play(0.5), Sine(0.0, 1.0, OMEGA), K=10.0, u0=0.0, t_end=1.0, method="euler-halving", max_steps=2000)
+    assert half.error_kind == "step-halving" and 0 < half.error_estimate_u <= half.error_estimate
+    assert solve(Play(0.5), Constant(1.0), K=1.0, u0=0.0, t_end=1.0, method="euler", dt=0.01).error_kind == "none"
+
+
+def test_top_level_solve_is_the_solver():
+    import kpverify
+    from kpverify.solvers import solve as s
+
+    assert kpverify.solve is s
 
 
 def test_euler_step_stability_check_names_dt():

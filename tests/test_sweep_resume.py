@@ -15,9 +15,9 @@ import pytest
 
 from kpverify.cli import main
 from kpverify.sweep import SweepGrid, check_settings, run_sweep, strip_timing, sweep_json
-from kpverify.sweep_checkpoint import CHECKPOINT_NAME, SweepCheckpoint, load_checkpoint
+from kpverify.sweep.checkpoint import CHECKPOINT_NAME, SweepCheckpoint, load_checkpoint
 
-GRID = ["--hz", "0.5:10:4:log", "--K", "1,10,100", "--A", "0.5,1", "--max-periods", "10"]
+GRID = ["--hz", "0.5:10:4:log", "--K", "1,10,100", "--A", "0.5,1", "--max-periods", "40"]  # a few seconds
 
 
 def _doc(path):
@@ -56,6 +56,7 @@ def test_interrupted_run_resumes_to_the_same_result(tmp_path):
     assert strip_timing(a) == strip_timing(b)
 
 
+@pytest.mark.slow
 def test_sigint_to_a_real_sweep_then_resume(tmp_path, full):
     out = tmp_path / "run"
     env = dict(os.environ, PYTHONUNBUFFERED="1")
@@ -87,8 +88,9 @@ def test_sigint_to_a_real_sweep_then_resume(tmp_path, full):
     ("empty", [], "nothing to resume"),
     ("bad", [], "valid JSON"),
     ("other", [], "schema 'kpverify.sweep-checkpoint'"),
+    ("version 1", [], "schema version 2"),  # the former point records (last-two-periods test) are not mixed in
     ("ok", ["--hz", "1"], "--hz"),
-    ("ok", ["--periods", "3"], "--periods"),
+    ("ok", ["--max-periods", "3"], "--max-periods"),
 ])
 def test_resume_errors_are_one_line(tmp_path, capsys, setup, extra, expected):
     d = tmp_path / "d"
@@ -98,8 +100,10 @@ def test_resume_errors_are_one_line(tmp_path, capsys, setup, extra, expected):
         (d / CHECKPOINT_NAME).write_text("{nope")
     elif setup == "other":
         (d / CHECKPOINT_NAME).write_text(json.dumps({"schema": "x"}))
-    elif setup == "ok":
-        SweepCheckpoint(d, SweepGrid([1.0], [10.0], [1.0]), check_settings()).write()
+    elif setup in ("ok", "version 1"):
+        path = SweepCheckpoint(d, SweepGrid([1.0], [10.0], [1.0]), check_settings()).write()
+        if setup == "version 1":
+            path.write_text(path.read_text().replace('"schema_version": 2', '"schema_version": 1'))
     rc = main(["sweep", "--resume", str(d), *extra])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and err.startswith("kpverify sweep: error: --resume") and expected in err

@@ -1,7 +1,6 @@
 """The theorem audit (``kpverify audit``): run every claim, write the report and the counterexamples.
 
-The engine (``engine.run_claim``) decides every verdict; this package runs the claims and
-writes into the output folder:
+The engine (``engine.run_claim``) decides every verdict; this package runs the claims and writes:
 
 * ``audit.md``: summary table, then one section per claim (``report.render_audit``);
 * ``audit.json``: the machine-readable results (``document``; timings only under keys named

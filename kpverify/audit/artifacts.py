@@ -8,7 +8,8 @@ from types import SimpleNamespace
 
 from ..errors import KpverifyError
 from ..io import write_json_atomic
-from ..replay import case_view, to_jsonable, write_view_recording
+from ..jsonvalues import decode_float_or_nan, encode
+from ..replay import case_view, write_view_recording
 from ..report import counterexample_markdown
 
 
@@ -30,7 +31,7 @@ def write_counterexample(out: Path, out_label: str, claim, result) -> tuple[dict
     from ..cases import case_from_dict
     from ..plots import plot_view
 
-    record = to_jsonable(result.counterexample)
+    record = encode(result.counterexample)
     certified = bool((record.get("certificate") or {}).get("certified"))
     stem = result.key if certified else f"{result.key}.candidate"
     base = out / "counterexamples"
@@ -42,7 +43,8 @@ def write_counterexample(out: Path, out_label: str, claim, result) -> tuple[dict
     try:
         case = case_from_dict(record["case"])
         ev = record.get("evaluation") or {}
-        like = SimpleNamespace(lhs=_f(ev.get("lhs")), rhs=_f(ev.get("rhs")), t_violation=ev.get("t_violation"))
+        like = SimpleNamespace(lhs=decode_float_or_nan(ev.get("lhs")), rhs=decode_float_or_nan(ev.get("rhs")),
+                              t_violation=ev.get("t_violation"))
         view = case_view(case, claim, like)
     except Exception as exc:  # noqa: BLE001 - the JSON is written; say why there is no plot
         notes.append(f"could not re-solve the case for the plot and recording: {type(exc).__name__}: {exc}")
@@ -66,7 +68,3 @@ def write_counterexample(out: Path, out_label: str, claim, result) -> tuple[dict
     except Exception as exc:  # noqa: BLE001
         notes.append(f"could not write the recording: {type(exc).__name__}: {exc}")
     return files, notes, cmd
-
-
-def _f(x) -> float:
-    return float("nan") if x is None else float(x)

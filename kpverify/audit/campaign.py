@@ -18,7 +18,7 @@ from .. import engine
 from ..errors import ParameterError
 from ..executors import check_workers
 from ..io import writable_folder, write_json_atomic, write_text_atomic
-from ..replay import to_jsonable
+from ..jsonvalues import encode
 from ..report import ReportEntry, render_audit, text_table
 from .artifacts import replay_command, write_counterexample
 from .document import Finished, ResumeState, build_doc, claim_entry, unfinished_result
@@ -32,11 +32,11 @@ PUBLIC_PROFILES = ("quick", "default", "thorough")
 def profile_settings(profile: str) -> dict:
     if profile not in engine.PROFILES:
         shown = [p for p in PUBLIC_PROFILES if p in engine.PROFILES] or sorted(engine.PROFILES)
-        raise ParameterError("--profile", f"one of {shown}", profile)
+        raise ParameterError("profile", f"one of {shown}", profile)
     return dict(engine.PROFILES[profile])
 
 
-def check_out_dir(out, param: str = "--out") -> Path:
+def check_out_dir(out, param: str = "out") -> Path:
     """Create ``out`` (and its counterexamples folder) and check that it takes files."""
     return writable_folder(out, param, subfolders=("counterexamples",))
 
@@ -105,14 +105,14 @@ class _Report:
         doc = build_doc(self.claims, self.finished, profile=self.profile, settings=self.settings, seed=self.seed,
                         claims_file=self.claims_file, run=run, timing=timing, version=self.version)
         entries = self.entries()
-        records = {k: to_jsonable(f.run.result.counterexample) for k, f in self.finished.items()
+        records = {k: encode(f.run.result.counterexample) for k, f in self.finished.items()
                    if f.run.result.counterexample}
         meta = {"kpverify_version": self.version, "profile": self.profile, "profile_settings": self.settings,
                 "seed": self.seed, "elapsed_seconds": elapsed + self.earlier_seconds,
                 "workers": self.run.get("workers", 1), "records": records, "status": doc["status"],
                 "interrupted": interrupted, "claims_file": self.claims_file}
         paths = {"md": write_text_atomic(self.out / "audit.md", render_audit(entries, meta=meta)),
-                 "json": write_json_atomic(self.out / "audit.json", to_jsonable(doc))}
+                 "json": write_json_atomic(self.out / "audit.json", doc)}
         return doc, entries, paths
 
 

@@ -17,7 +17,7 @@ from pathlib import Path
 from .. import engine
 from ..errors import ParameterError
 from ..io import load_json
-from ..replay import to_jsonable
+from ..jsonvalues import decode_float_or_nan, encode
 from .running import ClaimRun, claim_seed
 
 AUDIT_SCHEMA = "kpverify.audit"
@@ -48,7 +48,7 @@ class Finished:
 def claim_entry(run: ClaimRun, claim, *, seed: int, files: dict, notes: list) -> dict:
     """One element of audit.json's ``claims`` for a finished claim."""
     result, error, cpu = run.result, run.error, run.cpu_seconds
-    cx = to_jsonable(result.counterexample) if result.counterexample else None
+    cx = encode(result.counterexample) if result.counterexample else None
     ev = (cx or {}).get("evaluation")
     return {
         "id": result.id,
@@ -58,8 +58,8 @@ def claim_entry(run: ClaimRun, claim, *, seed: int, files: dict, notes: list) ->
         "cases": result.cases,
         "decided": result.decided,
         "within_error": result.within_error,
-        "max_margin_ratio": to_jsonable(engine._json_float(result.max_margin_ratio)),
-        "work_units": to_jsonable(round(float(result.work_units), 1)),
+        "max_margin_ratio": encode(result.max_margin_ratio),
+        "work_units": encode(round(float(result.work_units), 1)),
         "reason": result.reason,
         "seed": claim_seed(seed, result.key),
         "paper_ref": getattr(claim, "paper_ref", ""),
@@ -101,7 +101,7 @@ def build_doc(claims, finished: dict, *, profile: str, settings: dict, seed: int
         "schema_version": AUDIT_SCHEMA_VERSION,
         "kpverify_version": version,
         "profile": profile,
-        "profile_settings": to_jsonable(settings),
+        "profile_settings": encode(settings),
         "seed": int(seed),
         "claims_file": None if claims_file is None else str(claims_file),
         "status": "complete" if counts["unfinished"] == 0 else "partial",
@@ -113,16 +113,6 @@ def build_doc(claims, finished: dict, *, profile: str, settings: dict, seed: int
 
 
 # --------------------------------------------------------------------------- resuming
-
-
-def _float(x) -> float:
-    if x is None:
-        return math.nan
-    if x == "inf":
-        return math.inf
-    if x == "-inf":
-        return -math.inf
-    return float(x)
 
 
 @dataclass
@@ -139,28 +129,28 @@ class ResumeState:
 
 
 def load_resume(out, *, version: str) -> ResumeState:
-    """Read ``out``/audit.json of an earlier (possibly interrupted) audit; errors name ``--resume``."""
+    """Read ``out``/audit.json of an earlier (possibly interrupted) audit; errors name ``resume``."""
     p = Path(out)
     if not p.is_dir():
-        raise ParameterError("--resume", "a folder written by kpverify audit", f"{p} (no such folder)")
+        raise ParameterError("resume", "a folder written by kpverify audit", f"{p} (no such folder)")
     path = p / "audit.json"
     if not path.is_file():
-        raise ParameterError("--resume", "a folder holding the audit.json of an earlier audit", f"{p} (no audit.json)")
-    doc = load_json(path, "--resume")
+        raise ParameterError("resume", "a folder holding the audit.json of an earlier audit", f"{p} (no audit.json)")
+    doc = load_json(path, "resume")
     if not isinstance(doc, dict) or doc.get("schema") != AUDIT_SCHEMA:
-        raise ParameterError("--resume", f"an audit.json with schema {AUDIT_SCHEMA!r}", str(path))
+        raise ParameterError("resume", f"an audit.json with schema {AUDIT_SCHEMA!r}", str(path))
     if doc.get("schema_version") != AUDIT_SCHEMA_VERSION:
-        raise ParameterError("--resume", f"an audit.json of schema version {AUDIT_SCHEMA_VERSION}",
+        raise ParameterError("resume", f"an audit.json of schema version {AUDIT_SCHEMA_VERSION}",
                              f"{path} (version {doc.get('schema_version')!r})")
     if doc.get("kpverify_version") != version:
-        raise ParameterError("--resume", f"an audit written by kpverify {version} (results of another version "
+        raise ParameterError("resume", f"an audit written by kpverify {version} (results of another version "
                              "would be mixed in)", f"{path} (kpverify {doc.get('kpverify_version')!r})")
     entries = doc.get("claims")
     if not isinstance(entries, list) or not all(isinstance(e, dict) and isinstance(e.get("key"), str)
                                                 for e in entries):
-        raise ParameterError("--resume", "an audit.json whose claims are a list of entries with keys", str(path))
+        raise ParameterError("resume", "an audit.json whose claims are a list of entries with keys", str(path))
     if not isinstance(doc.get("profile"), str) or not isinstance(doc.get("seed"), int):
-        raise ParameterError("--resume", "an audit.json naming its profile and seed", str(path))
+        raise ParameterError("resume", "an audit.json naming its profile and seed", str(path))
     finished = {}
     for e in entries:
         if e.get("verdict") == "unfinished":
@@ -179,11 +169,12 @@ def _finished_from_entry(out: Path, e: dict) -> Finished | None:
     files = dict(e.get("files") or {})
     if any(not (out / rel).is_file() for rel in files.values()):
         return None  # a counterexample file is missing: run the claim again
-    record = load_json(out / files["json"], "--resume") if files.get("json") else None
+    record = load_json(out / files["json"], "resume") if files.get("json") else None
     timing = e.get("timing") or {}
     result = engine.ClaimResult(
         key=e["key"], id=e["id"], variant=e["variant"], verdict=e["verdict"], cases=int(e["cases"]),
-        decided=int(e["decided"]), max_margin_ratio=_float(e["max_margin_ratio"]), reason=e["reason"],
+        decided=int(e["decided"]), max_margin_ratio=decode_float_or_nan(e["max_margin_ratio"], "max_margin_ratio"),
+        reason=e["reason"],
         coverage=dict(e["coverage"]), undecided_reasons=dict(e["undecided_reasons"]),
         within_error=int(e["within_error"]), counterexample=record,
         elapsed=float(timing.get("elapsed_seconds") or 0.0), work_units=float(e.get("work_units") or 0.0),

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import engine
+from ..dynamics import REFERENCE, as_method
 from ..interrupts import check as check_interrupt
 from .progress import Progress
 
@@ -37,8 +38,8 @@ class _CountingClaim:
     def __getattr__(self, name):
         return getattr(self._claim, name)
 
-    def evaluate(self, case, method="reference"):
-        if method == "reference":
+    def evaluate(self, case, method=REFERENCE):
+        if as_method(method) == REFERENCE:  # the search's evaluations, not the certification's
             self._n += 1
             self._tick(self._n)
         return self._claim.evaluate(case, method=method)

@@ -50,7 +50,7 @@ def get_claims(ids=None, extra=()) -> list[Claim]:
     pool = dict(CLAIMS)
     for c in extra:
         if c.key in pool:
-            raise ParameterError("--claims-file", "claims whose keys differ from the registered ones", c.key)
+            raise ParameterError("claims_file", "claims whose keys differ from the registered ones", c.key)
         pool[c.key] = c
     if not ids:
         return list(pool.values())
@@ -62,7 +62,7 @@ def get_claims(ids=None, extra=()) -> list[Claim]:
         elif i in known_ids:
             out.extend(c for c in pool.values() if c.id == i)
         else:
-            raise ParameterError("--claims", f"claim ids among {sorted(known_ids)}", i)
+            raise ParameterError("claims", f"claim ids among {sorted(known_ids)}", i)
     return out
 
 

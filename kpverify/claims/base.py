@@ -1,11 +1,10 @@
 """Claims: a statement of the paper (or a step of a proof) that a search tries to break.
 
-A claim draws cases from a Hypothesis strategy over exactly what the statement
-quantifies over (``cases``) and measures each case (``evaluate``) as an
-``Evaluation``: the quantity the conclusion bounds (``lhs``), its bound
-(``rhs``), an error estimate of ``lhs - rhs`` from the solver, and whether the
-case decides the claim at all (a limit claim a finite computation cannot
-settle says ``decided=False`` with the reason).
+A claim draws cases from a Hypothesis strategy over exactly what the statement quantifies over
+(``cases``) and measures each case (``evaluate``) as an ``Evaluation``: the quantity the
+conclusion bounds (``lhs``), its bound (``rhs``) and an error estimate of ``lhs - rhs``.  A case
+that cannot decide the claim raises ``Undecided(reason, **details)``; ``measure`` turns it into an
+undecided Evaluation for the engine and the certification (docs/claims.md).
 """
 
 from __future__ import annotations
@@ -53,12 +52,23 @@ class Evaluation:
         return self.decided and 0 < self.violation <= self.CERTAINTY * max(self.error_estimate, 0.0)
 
 
+class Undecided(Exception):
+    """Raised by ``Claim.evaluate`` when the case cannot decide the claim (the reason is reported)."""
+
+    def __init__(self, reason: str, **details):
+        super().__init__(reason)
+        self.reason = reason
+        self.details = details
+
+
 class Claim:
     """Base class of a claim; subclasses set the texts and implement ``cases`` and ``evaluate``.
 
-    ``evaluate(case, method)`` must work for ``method="reference"`` and
-    ``method="euler"`` (the certification re-solves with both).  Operator-level
-    claims, which solve no ODE, may ignore ``method``.
+    ``evaluate(case, method)`` receives a ``kpverify.dynamics.Method`` (or its name) and passes it
+    on to the dynamics layer (``dynamics.solve_case``, ``dynamics.advance``, ...) without looking at
+    it: the search calls it with ``REFERENCE``, the certification with ``CERTIFIED_REFERENCE`` and
+    ``INDEPENDENT``.  Operator-level claims, which solve no ODE, may ignore ``method``.
+    ``min_decided``: the fewest decided cases a "holds" of a property run must rest on.
     """
 
     id: str = ""
@@ -72,6 +82,7 @@ class Claim:
     #: the quantity compared, for reports and recordings
     quantity: str = ""
     bound: str = ""
+    min_decided: int = 10
 
     @property
     def key(self) -> str:
@@ -83,6 +94,10 @@ class Claim:
 
     def evaluate(self, case, method: str = "reference") -> Evaluation:
         raise NotImplementedError
+
+    def violated_hypotheses(self, case) -> list[str]:
+        """The stated hypotheses that ``case`` fails (empty when it satisfies every one); each claim implements it."""
+        raise NotImplementedError(f"{type(self).__name__} does not check its hypotheses")
 
     def describe(self) -> dict:
         return {
@@ -99,3 +114,11 @@ class Claim:
 
     def __repr__(self) -> str:
         return f"<Claim {self.key}>"
+
+
+def measure(claim, case, method="reference") -> Evaluation:
+    """``claim.evaluate(case, method)``, with ``Undecided`` as an undecided Evaluation (the one place)."""
+    try:
+        return claim.evaluate(case, method=method)
+    except Undecided as exc:
+        return Evaluation(0.0, 0.0, decided=False, reason=exc.reason, details=exc.details)

@@ -15,7 +15,7 @@ from pathlib import Path
 from ..errors import ParameterError
 from .base import Claim
 
-PARAM = "--claims-file"
+PARAM = "claims_file"
 
 
 def load_claims_file(path, *, param: str = PARAM) -> list[Claim]:

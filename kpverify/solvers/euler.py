@@ -111,11 +111,9 @@ def solve_euler(op, r, K: float, u0: float, state0, t_end: float, dt: float, *, 
                 ts.append(min((step + i + 1) * dt, t_end)); us.append(u); ws.append(w)
         step += m
     t_arr, u_arr, w_arr = np.asarray(ts), np.asarray(us), np.asarray(ws)
-    sol = Solution(
+    return Solution(
         t=t_arr, u=u_arr, w=w_arr, e=np.asarray(r(t_arr)) - w_arr, method="euler", K=K,
-        error_estimate=math.nan, nfev=n,
-        message=f"{n} fixed steps of {dt:g}; error estimate from solve(..., method='euler') comparison only",
+        error_estimate=math.nan, error_kind="none", final_state=final(state), nfev=n,
+        message=f"{n} fixed steps of {dt:g}; no error estimate (method 'euler-halving' estimates one)",
         _dense=lambda times: (np.interp(times, t_arr, u_arr), np.interp(times, t_arr, w_arr)),
     )
-    sol.final_state = final(state)
-    return sol

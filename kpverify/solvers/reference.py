@@ -1,31 +1,10 @@
 """Event-driven reference solver for (1/K) u' + H(u) = r(t) with piecewise-linear branches.
 
-Between reversals of u the output of every operator here is a non-decreasing
-piecewise-linear function of u (its *branch*, ``HysteresisOperator.branch``).
-On one linear piece phi(v) = w_a + s (v - u_a) the equation is linear,
-
-    u(t) = u_a + K [ E(t_a, t; lambda) - w_a (1 - exp(-lambda (t - t_a))) / lambda ],
-    E(t_a, t; lambda) = int_{t_a}^t exp(-lambda (t - tau)) r(tau) dtau,  lambda = K s,
-
-with E in closed form from the signal (``Signal.exp_integral``).  Regimes switch
-at events: u reaches the end of the piece (a boundary curve is reached or left,
-or a curve breakpoint is crossed), e = r - phi(u) changes sign (a turning point:
-the operator's state is advanced exactly and the branch of the other direction
-taken), or r has a breakpoint.
-
-No turning point is missed.  Along a piece g = r - phi(u) obeys g' = r' - lambda g,
-so, writing d for the direction of motion, B_adv >= max(-d r', 0) and
-B_fav >= max(d r', 0) for rigorous enclosures of r' on an interval [a, b]
-(``Signal.derivative_bounds``), d g cannot fall below -tol on [a, b] when
-
-    tau_fwd(d g(a)) + tau_bwd(d g(b)) >= b - a,
-
-tau_fwd the time the bound d g(a) e^{-lambda t} - B_adv (1 - e^{-lambda t})/lambda
-needs to reach -tol and tau_bwd = (d g(b) + tol) / B_fav.  Intervals that fail
-the test are bisected, left half first, down to ``h_min``; the first sign change
-found is refined by Brent's method.  A dip of g below -tol shorter than
-``h_min`` may go unseen; its effect is bounded by K L B h_min^2 and added to the
-error estimate.  ``tol`` is the rounding floor of g.
+Between reversals of u the output is a non-decreasing piecewise-linear function of u (the branch);
+on one linear piece the equation is linear and has a closed form through ``Signal.exp_integral``.
+Regimes switch at events (a knot of the branch, a turning point of u, a breakpoint of r); turning
+points are isolated rigorously from enclosures of r'.  The algorithm, its exclusion test and its
+error budget: docs/solvers.md.
 """
 
 from __future__ import annotations
@@ -305,12 +284,10 @@ class ReferenceSolver:
         self._close_flat(t)
         amplification = 1.0 + K * self.lipschitz * self.max_flat_time
         err = 10.0 * amplification * self.err + 1e-15 * max(1.0, float(np.max(np.abs(u_arr))))
-        sol = Solution(
-            t=t_arr, u=u_arr, w=w_arr, e=e_arr, method="reference", K=K, error_estimate=err,
-            events=self.events, nfev=self.nfev, _dense=self._dense,
+        return Solution(
+            t=t_arr, u=u_arr, w=w_arr, e=e_arr, method="reference", K=K, error_estimate=err, error_kind="budget",
+            final_state=state, events=self.events, nfev=self.nfev, _dense=self._dense,
         )
-        sol.final_state = state
-        return sol
 
     def _integrate_piece(self, piece, d, t, g, t_win, x_end, tol, h_min, h):
         """Advance on one piece; return (event, t_event, u_event), event in turn/piece/signal."""

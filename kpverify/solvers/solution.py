@@ -27,12 +27,18 @@ class Event:
     w: float
 
 
-@dataclass
+#: how an error estimate was obtained (``Solution.error_kind``)
+ERROR_KINDS = ("budget", "sensitivity", "step-halving", "none")
+
+
+@dataclass(frozen=True)
 class Solution:
     """Like scipy's OdeResult: ``t, u, w, e`` at the solver's own points, plus dense output.
 
-    ``error_estimate`` bounds |u - u_exact| and |w - w_exact| over the horizon
-    (see the solver docstrings for how each method obtains it).
+    Built once by a solver and never changed.  ``error_estimate`` bounds |u - u_exact| and
+    |w - w_exact| over the horizon, ``error_estimate_u`` |u - u_exact| alone (smaller for
+    forward Euler with steep curves), ``error_kind`` says how they were obtained
+    (``ERROR_KINDS``; docs/solvers.md); ``final_state`` is the operator's exact state at t_end.
     """
 
     t: np.ndarray
@@ -42,11 +48,20 @@ class Solution:
     method: str
     K: float
     error_estimate: float
+    error_kind: str = "none"
+    error_estimate_u: float | None = None
+    final_state: object = None
     events: list = field(default_factory=list)
     nfev: int = 0
     status: int = 0
     message: str = "The solver reached t_end."
     _dense: object = None
+
+    def __post_init__(self):
+        if self.error_kind not in ERROR_KINDS:
+            raise ParameterError("error_kind", f"one of {ERROR_KINDS}", self.error_kind)
+        if self.error_estimate_u is None:
+            object.__setattr__(self, "error_estimate_u", self.error_estimate)
 
     @property
     def success(self) -> bool:
