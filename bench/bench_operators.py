@@ -6,7 +6,7 @@ a plain-Python loop of definition (rv) -- curve evaluation by bisection plus
 w = min(gamma_l(u), max(gamma_r(u), w)) -- on the first 10^5 samples (scaled to
 samples/s).  The loop's outputs are compared with ``apply`` as a correctness check.
 
-Run:  /work/venv/bin/python bench/bench_operators.py [--n 1000000] [--loop-n 100000] [--json out.json]
+Run:  python bench/bench_operators.py [--n 1000000] [--loop-n 100000] [--json out.json]
 """
 
 from __future__ import annotations

@@ -1,24 +1,12 @@
 """Benchmark: the reference solver on the whole Fig. 5 sweep against the paper's forward Euler.
 
-In one run:
+In one run: (1) the Fig. 5 sweep with ``method="reference"`` (r = 1.1 + sin(2 pi f t - pi/2), f in {0.01,
+0.1, 1, 10} Hz, K in {10, 50}, 5 periods, MSMAModel() from u0 = 0): wall time against the goal (0.2 s)
+and the largest error estimate (``--tight``: against a tighter run); (2) the paper's Euler at dt = 1e-6
+s, a fixed number of steps timed and extrapolated to the sweep; (3) Euler's error at that step against
+the reference (0.5 s at 10 Hz).  A sweep more than 5x over the goal is profiled (``--no-profile``).
 
-1. the Fig. 5 sweep with ``method="reference"``: r = 1.1 + sin(2 pi f t - pi/2),
-   f in {0.01, 0.1, 1, 10} Hz, K in {10, 50}, 5 periods each (the 0.01 Hz cases are
-   500 s of simulated time), MSMAModel() from u0 = 0 -- total wall time against the goal
-   (0.2 s on the 2-core machine) and the largest ``error_estimate`` of the solver;
-   optionally (``--tight``) the difference to a tighter run of the same solver
-   (``ReferenceSolver(h_min_rel=1e-13)``) on a dense grid;
-2. the paper's forward Euler at dt = 1e-6 s on the 10 Hz cases: a fixed number of
-   steps is timed (default 2e5) and extrapolated per step to the whole sweep
-   (sum over the 8 cases of t_end/dt steps);
-3. the error of Euler at that step against the reference on a shorter horizon
-   (0.5 s at 10 Hz, both K): max |w_E - w_ref| and max |u_E - u_ref| at Euler's stored
-   points (every ``--every``-th of them, the reference evaluated exactly by ``Solution.at``).
-
-If the reference sweep misses the goal by more than 5x it is profiled (cProfile,
-disable with ``--no-profile``) and the top functions by own time are printed.
-
-Run:  /work/venv/bin/python bench/bench_solvers.py [--steps 200000] [--tight] [--json out.json]
+Run:  python bench/bench_solvers.py [--steps 200000] [--tight] [--json out.json]
 """
 
 from __future__ import annotations

@@ -1,24 +1,10 @@
 """Benchmark: one Fig. 5-type sweep serially, on a 2-worker fork pool and on a 2-worker dask LocalCluster.
 
-In one run, on the same grid (default f = 0.2:5:6:log Hz, K = 5:100:4:log, A = 0.5:1.5:3,
-72 points, 20-40 s serially on the 2-core machine):
-
-1. ``run_sweep`` serially (this process);
-2. ``run_sweep`` on ``make_executor(2, kind="processes")`` (the fork pool);
-3. ``run_sweep`` on ``make_executor(2, kind="dask")`` (a LocalCluster on 127.0.0.1; its start-up,
-   which includes importing the solver stack on the workers, is timed separately and not counted
-   in the sweep's time, as it is paid once per campaign -- the fork pool inherits those imports);
-
-then the wall times, the speedups against the serial run measured in this run (goal: >= 1.7x on
-2 workers), whether the three sweep.json documents (timing removed) are identical, the per-point
-cost (wall and CPU; median and largest: a point that does not settle runs its whole period
-budget), and an extrapolation to a 10^4-point grid (serially, on 2 workers at the measured
-speedup, and on N workers at the measured parallel efficiency).
-
-The load average is printed before and after, and for each run the CPU share of its workers
-(CPU time / wall time of the points, measured inside the workers): with other jobs on the 2
-cores the workers get less than a core each, the share drops below 1 and so do the ratios;
-re-run when the load was high.
+On one grid (default f = 0.2:5:6:log Hz, K = 5:100:4:log, A = 0.5:1.5:3, 72 points) in one run: the
+wall times, the speedups against the serial run (goal >= 1.7x on 2 workers; the LocalCluster's
+start-up is timed apart), whether the three sweep.json documents (timing removed) are identical, the
+per-point cost and an extrapolation to 10^4 points.  The load average and the workers' CPU share are
+printed: with other jobs on the cores the share drops below 1 and so do the ratios (re-run then).
 
 Run:  python bench/bench_sweep.py [--hz SPEC --K SPEC --A SPEC] [--workers 2] [--no-dask] [--json out.json]
 """

@@ -1,6 +1,7 @@
 """Cases a claim is tested on: ODE ``Scenario``s, ``ProblemPair``s of two and operator-level ``OperatorCase``s.
 
-``case_from_dict`` reads any of them from a counterexample file (field ``type``).
+``case_from_dict`` reads any of them from a counterexample file (field ``type``); ``check_record``
+checks a counterexample file's other fields and that its case fits its claim.
 """
 
 from __future__ import annotations
@@ -11,7 +12,8 @@ import numpy as np
 
 from .errors import KpverifyError, ParameterError, ParameterTypeError, prefixed, renamed
 from .scenario import Scenario
-from .validation import finite_array
+from .jsonvalues import decode_float_or_nan
+from .validation import finite_array, known_fields
 
 
 @dataclass
@@ -79,6 +81,8 @@ class OperatorCase:
         c = cls(d["operator"], t, u1, u2, st("case.w01", d.get("w01")), st("case.w02", d.get("w02")), tuple(window))
         op = c.build()
         for name, w0, u in (("case.w01", c.w01, u1), ("case.w02", c.w02, u2)):
+            if isinstance(w0, np.ndarray) and np.ndim(op.initial_state(float(u[0]), None)) == 0:
+                raise ParameterTypeError(name, "a number (this operator's memory is a scalar)", f"a list of {w0.size}")
             try:
                 op.initial_state(float(u[0]), w0)
             except KpverifyError as exc:
@@ -127,6 +131,11 @@ def _pair_member(d: dict, key: str) -> Scenario:
         raise prefixed(exc, name) from None
 
 
+#: The fields of each kind of case (a scenario's are checked by Scenario.from_dict, plus ``type``).
+CASE_FIELDS = {"operator": ("type", "operator", "t", "u1", "u2", "w01", "w02", "window"),
+               "pair": ("type", "first", "partner")}
+
+
 def case_to_dict(case) -> dict:
     if isinstance(case, Scenario):
         return {"type": "scenario", **case.to_dict()}
@@ -137,6 +146,8 @@ def case_from_dict(d: dict):
     if not isinstance(d, dict):
         raise ParameterTypeError("case", "a JSON object", d)
     kind = d.get("type", "scenario")
+    if kind in CASE_FIELDS:
+        known_fields("case.", d, CASE_FIELDS[kind])
     if kind == "scenario":
         return Scenario.from_dict({k: v for k, v in d.items() if k != "type"})
     if kind == "operator":
@@ -144,3 +155,35 @@ def case_from_dict(d: dict):
     if kind == "pair":
         return ProblemPair.from_dict(d)
     raise ParameterError("case.type", "'scenario', 'operator' or 'pair'", kind)
+
+
+#: The fields of a counterexample file and of its stored evaluation (anything else is an error, not ignored).
+RECORD_FIELDS = ("schema", "schema_version", "kpverify_version", "claim", "variant", "statement", "hypotheses",
+                 "quantity", "bound", "case", "evaluation", "certificate")
+EVALUATION_FIELDS = ("lhs", "rhs", "violation", "margin_ratio", "error_estimate", "t_violation", "details")
+
+
+def check_record(record: dict, claim, case) -> None:
+    """ParameterError naming the field unless ``record`` has only known fields, a readable stored evaluation,
+    and a case that fits ``claim`` (its kind and signal: ``claim.violated_hypotheses`` says which it takes)."""
+    known_fields("counterexample.", record, RECORD_FIELDS)
+    ev = record.get("evaluation")
+    if ev is not None:
+        if not isinstance(ev, dict):
+            raise ParameterTypeError("counterexample.evaluation", "an object", ev)
+        known_fields("counterexample.evaluation.", ev, EVALUATION_FIELDS)
+        for k in ("lhs", "rhs", "violation", "margin_ratio", "error_estimate", "t_violation"):
+            if ev.get(k) is not None:
+                decode_float_or_nan(ev[k], f"counterexample.evaluation.{k}")
+    try:
+        failed = claim.violated_hypotheses(case)
+    except KpverifyError:
+        raise
+    except NotImplementedError:  # a user's claim that does not check its hypotheses
+        return
+    except Exception as exc:  # noqa: BLE001 - the case is of a kind the claim does not take
+        raise ParameterError("counterexample.case", f"a case of the kind claim {claim.key} takes",
+                             f"{type(case).__name__} ({type(exc).__name__}: {exc})") from None
+    if failed:
+        raise ParameterError("counterexample.case", f"a case satisfying the hypotheses of {claim.key}",
+                             "one that fails: " + "; ".join(failed))

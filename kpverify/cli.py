@@ -1,10 +1,12 @@
-"""Command line: ``kpverify audit | replay | simulate | figures | sweep``.
+"""Command line: ``kpverify audit | claims | replay | simulate | figures | sweep``.
 
-Every bad input ends in one line on stderr and exit status 2, never a traceback.
+Every bad input ends in one line on stderr and exit status 2, never a traceback.  Without
+``--out`` the commands write into ``kpverify-out/`` (git ignores it); ``--out reports`` rewrites
+the committed report.
 
 Exit status: 0 success (an audit that refutes a theorem ran successfully);
 1 ``audit --fail-on`` matched, or ``replay`` did not reproduce the violation;
-2 bad input; 3 a subcommand that is not implemented yet; 130 interrupted.
+2 bad input (and a bare ``kpverify``); 130 interrupted.
 """
 
 from __future__ import annotations
@@ -21,9 +23,10 @@ from .errors import KpverifyError, ParameterError, renamed
 OPTIONS = {
     "audit": {"claims": "--claims", "claims_file": "--claims-file", "profile": "--profile", "seed": "--seed",
               "out": "--out", "resume": "--resume", "workers": "--workers", "scheduler": "--scheduler",
-              "kind": "--executor"},
-    "replay": {"rrd": "--rrd"},
-    "simulate": {"rrd": "--rrd", "png": "--png", "method": "--method", "dt": "--dt"},
+              "kind": "--executor", "check": "--check"},
+    "claims": {"claims_file": "--claims-file"},
+    "replay": {"rrd": "--rrd", "claims_file": "--claims-file"},
+    "simulate": {"rrd": "--rrd", "png": "--png", "method": "--method", "dt": "--dt", "claims_file": "--claims-file"},
     "figures": {"out": "--out"},
     "sweep": {"hz": "--hz", "K": "--K", "A": "--A", "grid": "--hz x --K x --A", "out": "--out", "resume": "--resume",
               "max_periods": "--max-periods", "workers": "--workers",
@@ -56,6 +59,8 @@ def _audit_claims(ids, claims_file):
         from .claims.user_file import load_claims_file
 
         extra = load_claims_file(claims_file)
+        if not ids:  # --claims-file alone: the file's claims only
+            ids = [c.key for c in extra]
     claims = get_claims(ids, extra=extra)
     if not claims:
         raise ParameterError("--claims", "at least one registered claim (none are registered)")
@@ -75,6 +80,10 @@ def cmd_audit(args) -> int:
     from .audit import Progress, check_out_dir, check_workers, load_resume, profile_settings, run_audit
 
     check_workers(args.workers)
+    if args.check is not None:  # re-run the audit DIR records and compare (kpverify.audit.check)
+        from .audit.check import command
+
+        return command(args)
     resume = None
     if args.resume is not None:
         _nothing_beside_resume(args, ("profile", "seed", "claims", "claims_file", "out"),
@@ -83,9 +92,9 @@ def cmd_audit(args) -> int:
         profile, seed, out, claims_file = resume.profile, resume.seed, args.resume, resume.claims_file
         claims = _audit_claims(resume.keys, claims_file)
     else:
-        profile = args.profile or "default"
+        profile = "default" if args.profile is None else args.profile
         seed = 0 if args.seed is None else args.seed
-        out = args.out or "reports"
+        out = DEFAULT_OUT["audit"] if args.out is None else args.out
         claims_file = args.claims_file
         claims = _audit_claims(args.claims, claims_file)
     profile_settings(profile)  # bad inputs fail before anything runs
@@ -105,7 +114,8 @@ def cmd_audit(args) -> int:
     total = time.perf_counter() - start
     print(outcome.table())
     s = outcome.doc["summary"]
-    print(f"\n{len(outcome.entries)} claims: {s['refuted']} refuted, {s['holds']} hold, {s['inconclusive']} inconclusive; "
+    n = len(outcome.entries)
+    print(f"\n{n} claim{'' if n == 1 else 's'}: {s['refuted']} refuted, {s['holds']} hold, {s['inconclusive']} inconclusive; "
           f"took {total:.1f} s (claims used {outcome.doc['timing']['claims_cpu_seconds']:.1f} s CPU; profile "
           f"{profile}, seed {seed}, {args.workers} worker{'s' if args.workers > 1 else ''})")
     print(f"report: {outcome.paths['md']}  data: {outcome.paths['json']}")
@@ -119,6 +129,23 @@ def cmd_audit(args) -> int:
     return 0
 
 
+def cmd_claims(args) -> int:
+    import json
+    import textwrap
+
+    claims = _audit_claims(None, args.claims_file)
+    if args.json:
+        print(json.dumps([{"key": c.key, **c.describe()} for c in claims], indent=2))
+        return 0
+    print(f"{len(claims)} claims ({len({c.id for c in claims})} ids); audit some with kpverify audit --claims ID "
+          "[ID.VARIANT ...]\n")
+    for c in claims:
+        print(f"{c.id}  [{c.variant}]")
+        print("    " + textwrap.shorten(c.statement or "(no statement)", 110, placeholder=" ..."))
+        print("    paper: " + textwrap.shorten(c.paper_ref or "-", 104, placeholder=" ..."))
+    return 0
+
+
 # --------------------------------------------------------------------------- replay / simulate
 
 
@@ -127,7 +154,14 @@ def cmd_replay(args) -> int:
 
     if args.rrd is not None:
         check_rrd_path(args.rrd)
-    outcome = replay(args.file)
+    try:
+        outcome = replay(args.file, claims_file=args.claims_file)
+    except ParameterError as exc:
+        if exc.parameter != "counterexample.claim":
+            raise
+        hint = ("kpverify claims --claims-file FILE.py lists them" if args.claims_file
+                else "kpverify claims lists them; a claim of your own file needs --claims-file FILE.py")
+        raise ParameterError(exc.parameter, f"{exc.expected}; {hint}", exc.got) from None
     for line in outcome.lines():
         print(line)
     if args.rrd is not None:
@@ -145,6 +179,10 @@ def cmd_simulate(args) -> int:
         check_png_path(args.png)
     if args.dt is not None and args.method != "euler":  # an option combination: said with the options
         raise ParameterError("--dt", "--method euler with it (the reference solver picks its own steps)", args.dt)
+    if args.claims_file is not None:  # imported first: what the file defines is known to the scenario reader
+        from .claims.user_file import load_claims_file
+
+        load_claims_file(args.claims_file)
     outcome = simulate(args.scenario, method=args.method, dt=args.dt)
     for line in outcome.lines():
         print(line)
@@ -157,14 +195,11 @@ def cmd_simulate(args) -> int:
 
 
 def cmd_figures(args) -> int:
-    try:
-        from .figures import run_figures
-    except ModuleNotFoundError as exc:
-        if exc.name != f"{__package__}.figures":
-            raise
-        print("kpverify figures: not implemented yet", file=sys.stderr)
-        return 3
-    for path in run_figures(args.out) or []:
+    from .figures import FiguresProgress, run_figures
+
+    with FiguresProgress(sys.stderr) as progress:  # a live bar on a terminal, else a line per case
+        paths = run_figures(args.out or DEFAULT_OUT["figures"], progress=progress)
+    for path in paths:
         print(f"wrote {path}")
     return 0
 
@@ -193,7 +228,7 @@ def cmd_sweep(args) -> int:
                                  "nothing")
         grid = SweepGrid(parse_grid_spec("hz", args.hz), parse_grid_spec("K", args.K), parse_grid_spec("A", args.A))
         settings = check_settings(**({} if args.max_periods is None else {"max_periods": args.max_periods}))
-        out = check_out_dir(args.out or "reports/sweep")
+        out = check_out_dir(DEFAULT_OUT["sweep"] if args.out is None else args.out)
     checkpoint = SweepCheckpoint(out, grid, settings, completed)
     try:
         with catch_interrupts(), make_executor(args.workers, args.scheduler, kind=args.executor) as ex:  # SIGTERM = ^C
@@ -219,8 +254,12 @@ def cmd_sweep(args) -> int:
 # --------------------------------------------------------------------------- parser
 
 
+#: Where a command writes without --out: a folder git ignores (.gitignore), never the committed reports/.
+DEFAULT_OUT = {"audit": "kpverify-out/audit", "sweep": "kpverify-out/sweep", "figures": "kpverify-out/figures"}
+
 COMMANDS = {
     "audit": ("run every claim of the paper and write the theorem audit report", cmd_audit),
+    "claims": ("list the claims: ids, variants, one-line statements and where the paper states them", cmd_claims),
     "replay": ("re-solve a stored counterexample with both methods", cmd_replay),
     "simulate": ("solve a scenario JSON and summarise it", cmd_simulate),
     "figures": ("reproduce the paper's numerical section (Figs. 3-5)", cmd_figures),
@@ -241,32 +280,54 @@ def _executor_options(parser, what: str) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="kpverify", description="Property-based audit of the KP-hysteresis paper.")
+    from . import __version__
+
+    parser = _Parser(prog="kpverify", description="Property-based audit of the claims of Kopfova & Ruderman, "
+                     "arXiv:2603.03891 (KP-hysteresis inversion-free feedforward control).")
+    parser.add_argument("--version", action="version", version=f"kpverify {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="{" + ",".join(COMMANDS) + "}")
     p = {name: sub.add_parser(name, help=help_text, description=help_text) for name, (help_text, _) in COMMANDS.items()}
 
     a = p["audit"]
     a.add_argument("--profile", default=None, metavar="{quick,default,thorough}",
-                   help="search size per claim (engine.PROFILES; default: default)")
+                   help="search size per claim: quick (30 cases, ~1 min for all claims), default (300 cases, "
+                        "~2 min on 2 workers), thorough (3000 cases, hours); default: default")
     a.add_argument("--claims", nargs="+", metavar="ID", default=None,
                    help="claim ids (all variants) or id.variant keys; default: every claim")
     a.add_argument("--claims-file", default=None, metavar="FILE.py",
-                   help="also audit the claims defined in this Python file (its CLAIMS list, or its Claim subclasses)")
+                   help="audit the claims defined in this Python file (its CLAIMS list, or its Claim subclasses); "
+                        "alone, only those; with --claims, the ids listed (of the file or built in) (docs/claims.md)")
     a.add_argument("--seed", type=int, default=None, help="audit seed; claim k is searched with seed + crc32(k) (default 0)")
-    a.add_argument("--out", default=None, metavar="DIR", help="output folder (default: reports)")
+    a.add_argument("--out", default=None, metavar="DIR",
+                   help=f"output folder (default: {DEFAULT_OUT['audit']}, which git ignores; --out reports "
+                        "overwrites the committed report)")
     a.add_argument("--resume", default=None, metavar="DIR",
                    help="continue the interrupted audit in DIR (same profile, seed and claims; finished claims are kept)")
+    a.add_argument("--check", default=None, metavar="DIR",
+                   help="re-run the audit DIR/audit.json records into a temporary folder and compare: exit 0 when "
+                        "verdicts, case counts and counterexample files are identical, 1 listing the differences")
     _executor_options(a, "claims")
     a.add_argument("--fail-on", choices=("refuted", "inconclusive"), default=None,
                    help="exit 1 if a claim is refuted (refuted), or refuted or inconclusive (inconclusive)")
 
+    c = p["claims"]
+    c.add_argument("--claims-file", default=None, metavar="FILE.py",
+                   help="list the claims of this Python file instead of the built-in ones")
+    c.add_argument("--json", action="store_true", help="print the full texts as JSON (Claim.describe() and key)")
+
     r = p["replay"]
     r.add_argument("file", metavar="FILE.json", help="a counterexample written by kpverify audit")
     r.add_argument("--rrd", metavar="OUT", default=None, help="also write a Rerun recording of the replay")
+    r.add_argument("--claims-file", default=None, metavar="FILE.py",
+                   help="the Python file defining the counterexample's claim, if it is not a built-in one")
+    r.epilog = ("exit status: 0 the violation reproduces (certified again with both methods); 1 it does not; "
+                "2 bad input")
 
     s = p["simulate"]
-    s.add_argument("scenario", metavar="SCENARIO.json", help="a scenario (Scenario.to_dict) or a counterexample file")
+    s.add_argument("scenario", metavar="SCENARIO.json", help="a scenario file (format: docs/scenarios.md; examples/*.json) or a counterexample file")
     s.add_argument("--rrd", metavar="OUT", default=None, help="write a Rerun recording")
+    s.add_argument("--claims-file", default=None, metavar="FILE.py",
+                   help="import this claims file first (for a counterexample of a claim defined there)")
     s.add_argument("--png", metavar="OUT", default=None, help="write a plot")
     s.add_argument("--method", choices=("reference", "euler"), default="reference",
                    help="reference: event-driven solver; euler: forward Euler with step halving (default reference)")
@@ -275,14 +336,18 @@ def build_parser() -> argparse.ArgumentParser:
                         "default: a stable step chosen from t_end")
 
     f = p["figures"]
-    f.add_argument("--out", default="reports/figures", metavar="DIR", help="output folder (default: reports/figures)")
+    f.add_argument("--out", default=None, metavar="DIR",
+                   help=f"output folder (default: {DEFAULT_OUT['figures']}, which git ignores; --out reports/figures "
+                        "overwrites the committed figures)")
 
     w = p["sweep"]
     for opt, what in (("--hz", "frequencies f [Hz] (omega = 2 pi f)"), ("--K", "gains K"),
                       ("--A", "sine amplitudes A (r = 1.1 + A sin(2 pi f t - pi/2))")):
         w.add_argument(opt, default=None, metavar="SPEC",
                        help=f"{what}: start:stop:num[:log|lin] (e.g. 0.1:10:20:log) or a comma list (e.g. 0.5,1,2)")
-    w.add_argument("--out", default=None, metavar="DIR", help="output folder (default: reports/sweep)")
+    w.add_argument("--out", default=None, metavar="DIR",
+                   help=f"output folder (default: {DEFAULT_OUT['sweep']}, which git ignores; --out reports/sweep "
+                        "overwrites the committed sweep)")
     w.add_argument("--resume", default=None, metavar="DIR",
                    help="continue the interrupted sweep in DIR from its sweep.partial.json (same grid and settings)")
     _executor_options(w, "sweep points")
@@ -298,7 +363,8 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # --help (0) or a one-line usage error (2)
         return 0 if exc.code in (0, None) else 2
     if args.command is None:
-        parser.print_help()
+        parser.print_usage(sys.stderr)
+        print("kpverify: error: a command is required (kpverify --help describes them)", file=sys.stderr)
         return 2
     try:
         return COMMANDS[args.command][1](args)
@@ -308,6 +374,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"kpverify {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (``kpverify claims | head``): not an error of ours
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error at exit
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

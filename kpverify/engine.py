@@ -47,8 +47,8 @@ class ClaimResult:
     id: str
     variant: str
     verdict: str  # holds | refuted | inconclusive
-    cases: int
-    decided: int
+    cases: int  # cases the search evaluated (the shrink steps after the first violation are not counted)
+    decided: int  # of those cases, the ones the claim could decide
     max_margin_ratio: float
     reason: str = ""
     coverage: dict = field(default_factory=dict)
@@ -57,6 +57,7 @@ class ClaimResult:
     counterexample: dict | None = None
     elapsed: float = 0.0
     work_units: float = 0.0
+    shrink_steps: int = 0  # evaluations Hypothesis spent shrinking the first violation
 
     def summary_row(self) -> dict:
         return {
@@ -124,7 +125,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
     budget); then only the failing cases already seen still fail, so Hypothesis ends with the
     smallest of them.
     """
-    stats = {"n": 0, "decided": 0, "max_ratio": -math.inf, "within": 0}
+    stats = {"n": 0, "decided": 0, "max_ratio": -math.inf, "within": 0, "shrink": 0}
     reasons: Counter = Counter()
     failures: list = []
     failing: dict = {}  # case key -> evaluation, for the cases that violated the claim
@@ -150,11 +151,13 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
         stats["evaluating"] = True
         ev = measure(claim, case, REFERENCE)
         stats["evaluating"] = False
-        stats["n"] += 1
+        searching = not failures  # after the first significant violation an evaluation is a shrink step
+        stats["n" if searching else "shrink"] += 1
         if not ev.decided:
-            reasons[ev.reason or "undecided"] += 1
+            if searching:
+                reasons[ev.reason or "undecided"] += 1
             return
-        stats["decided"] += 1
+        stats["decided"] += searching
         ratio = ev.margin_ratio
         if math.isfinite(ratio):
             stats["max_ratio"] = max(stats["max_ratio"], ratio)
@@ -205,6 +208,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
         key=claim.key, id=claim.id, variant=claim.variant, cases=stats["n"], decided=stats["decided"],
         max_margin_ratio=stats["max_ratio"] if stats["decided"] else math.nan, coverage=dict(cov.counts),
         undecided_reasons=dict(reasons), within_error=stats["within"], work_units=round(meter.units, 1),
+        shrink_steps=stats["shrink"],
     )
     if failures:
         case, ev = failures[-1]  # Hypothesis replays the shrunk example last

@@ -28,10 +28,14 @@ def load_json(path, what: str = "file") -> dict:
         raise ParameterError(what, f"valid JSON ({exc.msg} at line {exc.lineno})", str(p)) from None
     except RecursionError:
         raise ParameterError(what, "valid JSON (nested too deeply to read)", str(p)) from None
+    except ValueError as exc:  # an integer literal over Python's 4300-digit conversion limit
+        raise ParameterError(what, "JSON whose numbers have at most 4300 digits", f"{p} ({exc})") from None
 
 
 def writable_folder(path, param: str = "out", subfolders=()) -> Path:
     """Create folder ``path`` (and ``subfolders`` in it) and check that it takes files; errors name ``param``."""
+    if path is None or not str(path).strip():  # Path('') is the current folder: never a silent choice
+        raise ParameterError(param, "a folder name (not empty; '.' is the current folder)", path)
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise ParameterError(param, "a folder", f"{p} (not a folder)")

@@ -49,6 +49,7 @@ class CaseView:
     error_estimate: float = 0.0
     solutions: list = field(default_factory=list)
     notes: list = field(default_factory=list)
+    period: float | None = None  # the input's period, if it is periodic (plots then show the last periods)
 
 
 def boundary_curves(op):
@@ -90,7 +91,11 @@ def _solve(case, which: int, method: str, dt: float | None = None):
 def _euler_at(op, r, K, init, t_end, dt):
     """Forward Euler with the step ``dt`` (``simulate(dt=...)``); error estimate 2 max|u_dt - u_dt/2| (and w)."""
     from .solvers import solve
+    from .solvers.euler import MAX_STEPS
 
+    if 2 * t_end / dt > MAX_STEPS:  # said before the first run: the run at dt/2 would be refused after it
+        raise ParameterError("dt", f"a step with 2*t_end/dt <= {MAX_STEPS:.0e} (simulate also runs dt/2 for its "
+                             f"error estimate; t_end = {t_end:g}, so dt >= {2 * t_end / MAX_STEPS:.6g})", dt)
     sol = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt)
     half = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt / 2)
     grid = np.linspace(0.0, t_end, 2001)
@@ -157,7 +162,9 @@ def _scenario_view(case, method: str, grid: int, dt: float | None = None) -> Cas
         traces.append(TraceArrays(label, t, rt, u, w, gamma_l=gl, gamma_r=gr))
         sols.append(sol)
     err = max(float(s.error_estimate) for s in sols)
-    return CaseView("scenario", traces, _phase_curves(bc, traces), error_estimate=err, solutions=sols)
+    period = getattr(r, "period", None)
+    period = float(period) if isinstance(period, (int, float)) and np.isfinite(period) and period > 0 else None
+    return CaseView("scenario", traces, _phase_curves(bc, traces), error_estimate=err, solutions=sols, period=period)
 
 
 def _operator_view(case) -> CaseView:
@@ -210,25 +217,37 @@ def write_view_recording(path, view: CaseView, markdown: str) -> Path:
 # --------------------------------------------------------------------------- replay
 
 
-def load_counterexample(path):
-    """(record, claim, case) of a counterexample file; errors name the file and field."""
+def _given(record: dict, key: str):
+    """What the file gave for ``key``, in words when the field is missing or null."""
+    if key not in record:
+        return "nothing (the field is missing)"
+    return "null" if record[key] is None else repr(record[key])
+
+
+def load_counterexample(path, claims_file=None):
+    """(record, claim, case) of a counterexample file; errors name the file and field.
+
+    ``claims_file``: the user's claims file (``claims.user_file``) defining the file's claim."""
     record = load_json(path, "counterexample")
     if not isinstance(record, dict):
         raise ParameterTypeError("counterexample", "a JSON object", type(record).__name__)
     if record.get("schema") != COUNTEREXAMPLE_SCHEMA:
-        raise ParameterError("counterexample.schema", repr(COUNTEREXAMPLE_SCHEMA), record.get("schema"))
+        raise ParameterError("counterexample.schema", repr(COUNTEREXAMPLE_SCHEMA), _given(record, "schema"))
     if record.get("schema_version") != COUNTEREXAMPLE_SCHEMA_VERSION:
         raise ParameterError("counterexample.schema_version", str(COUNTEREXAMPLE_SCHEMA_VERSION),
-                             record.get("schema_version"))
+                             _given(record, "schema_version"))
     for key in ("claim", "variant", "case"):
         if key not in record:
             raise ParameterError(f"counterexample.{key}", "a value (missing field)")
     from .cases import case_from_dict
-    from .claims import CLAIMS
+    from .claims import CLAIMS, get_claims
+    from .claims.user_file import load_claims_file
 
+    known = {c.key: c for c in get_claims(extra=load_claims_file(claims_file))} if claims_file else CLAIMS
     key = f"{record['claim']}.{record['variant']}"
-    if key not in CLAIMS:
-        raise ParameterError("counterexample.claim", f"a known claim ({', '.join(sorted(CLAIMS))})", key)
+    if key not in known:
+        where = f"a claim of {claims_file}" if claims_file else "a built-in claim"
+        raise ParameterError("counterexample.claim", f"{where} ({len(known)} known)", key)
     try:
         case = case_from_dict(record["case"])
     except KpverifyError:
@@ -236,7 +255,7 @@ def load_counterexample(path):
     except (KeyError, TypeError, ValueError) as exc:
         raise ParameterError("counterexample.case", "a case as the audit writes it", f"{type(exc).__name__}: {exc}") \
             from None
-    return record, CLAIMS[key], case
+    return record, known[key], case
 
 
 @dataclass
@@ -274,12 +293,16 @@ def _stored(evaluation: dict, key: str) -> float:
     return decode_float_or_nan(evaluation.get(key), f"counterexample.evaluation.{key}")
 
 
-def replay(path) -> ReplayOutcome:
-    """Re-solve a counterexample with both methods (``certification.certify``)."""
+def replay(path, claims_file=None) -> ReplayOutcome:
+    """Re-solve a counterexample with both methods (``certification.certify``); ``claims_file`` as in
+    ``load_counterexample``."""
     from .certification import certify
     from .claims.base import measure
 
-    record, claim, case = load_counterexample(path)
+    from .cases import check_record
+
+    record, claim, case = load_counterexample(path, claims_file)
+    check_record(record, claim, case)  # before any solve: a case the claim cannot take, a malformed evaluation
     ev = measure(claim, case, "reference")
     cert = certify(claim, case)
     return ReplayOutcome(record, claim, case, ev, cert)

@@ -14,9 +14,12 @@ from pathlib import Path
 import numpy as np
 
 from .errors import KpverifyError, ParameterError, ParameterTypeError, prefixed, renamed
-from .validation import finite_float
+from .validation import finite_array, finite_float, known_fields
 
 SCHEMA_VERSION = 1
+#: The fields of a scenario file and of its initial states (anything else is an error, not ignored).
+SCENARIO_FIELDS = ("schema", "schema_version", "operator", "signal", "K", "initial", "t_end", "second", "note")
+STATE_FIELDS = ("u0", "w0")
 SCHEMA_DIR = Path(__file__).parent / "schemas"
 
 
@@ -31,10 +34,7 @@ def _state_from_json(name: str, value):
     if value is None:
         return None
     if isinstance(value, (list, tuple)):
-        arr = np.asarray(value, dtype=float)
-        if not np.all(np.isfinite(arr)):
-            raise ParameterError(name, "finite state entries", value)
-        return arr
+        return finite_array(name, value)
     return finite_float(name, value)
 
 
@@ -64,6 +64,7 @@ class InitialState:
     def from_dict(cls, data: dict, name: str = "initial") -> "InitialState":
         if not isinstance(data, dict):
             raise ParameterTypeError(name, "an object with u0 and w0", data)
+        known_fields(f"{name}.", data, STATE_FIELDS)
         if "u0" not in data:
             raise ParameterError(f"{name}.u0", "a number (missing)")
         return cls(finite_float(f"{name}.u0", data["u0"]), _state_from_json(f"{name}.w0", data.get("w0")))
@@ -104,7 +105,12 @@ class Scenario:
         init = self.initial if which == 0 else self.second
         if init is None:
             raise ParameterError("which", "0 (this scenario has a single initial state)", which)
-        return solve(op, r, K=self.K, u0=init.u0, w0=init.w0, t_end=self.t_end, method=method, **kw)
+        try:
+            return solve(op, r, K=self.K, u0=init.u0, w0=init.w0, t_end=self.t_end, method=method, **kw)
+        except KpverifyError as exc:
+            if getattr(exc, "parameter", None) == "omega":  # the signal's limit, met over the horizon
+                raise prefixed(exc, "signal") from None
+            raise
 
     def to_dict(self) -> dict:
         out = {
@@ -125,6 +131,7 @@ class Scenario:
     def from_dict(cls, data: dict) -> "Scenario":
         if not isinstance(data, dict):
             raise ParameterTypeError("scenario", "a JSON object", data)
+        known_fields("", data, SCENARIO_FIELDS)
         if "schema" in data and data["schema"] != "kpverify.scenario":
             raise ParameterError("schema", "'kpverify.scenario'", data["schema"])
         if "schema_version" not in data:
@@ -154,13 +161,24 @@ class Scenario:
             if init is None:
                 continue
             try:  # w0 against the operator (its shape; its admissible interval for a strict operator)
-                op.initial_state(init.u0, init.w0)
+                state = op.initial_state(init.u0, init.w0)
             except KpverifyError as exc:
                 raise _as_field(exc, name) from None
+            if isinstance(init.w0, np.ndarray) and np.ndim(state) == 0:
+                raise ParameterTypeError(f"{name}.w0", "a number (this operator's memory is a scalar)",
+                                         f"a list of {init.w0.size}")
         return sc
 
     @classmethod
     def make(cls, op, r, *, K, u0, w0=None, t_end, second=None, note="") -> "Scenario":
+        def canonical(u, w):  # a one-element array for a scalar memory is written as the number it is
+            if w is not None and np.ndim(w) and np.ndim(op.initial_state(u, None)) == 0 and np.size(w) == 1:
+                return float(np.asarray(w, dtype=float).reshape(()))
+            return w
+
+        w0 = canonical(u0, w0)
+        if second is not None:
+            second = (second[0], canonical(second[0], second[1]))
         sc = cls(op.to_dict(), r.to_dict(), float(K), InitialState(float(u0), w0), float(t_end),
                  InitialState(*second) if second is not None else None, note)
         sc._built = (op, r)

@@ -1,16 +1,12 @@
 """Periodic-input theorem (the paper's Theorem 3.6): its statement and the steps of its proof.
 
-Verdicts (readings: kpverify/claims/periodic/statements.py and docs/claims/periodic.md):
-* existence: refuted as stated (a proven drift rules out every periodic solution); holds with the repaired
-  boundedness hypothesis, also for the numerical section's vector-memory models (decided cases: the Poincare
-  iteration reaches a fixed point);
-* uniqueness: refuted as stated (a continuum of frozen-memory orbits); the weakened "unique periodic output"
-  is refuted too (a frozen orbit w = mean r coexists with one touching both curves); holds without memory;
-* "the solution is T-periodic": refuted literally (any transient) and in the asymptotic reading (exact
-  3T-periodic solutions of steep wide-band plays); the numerical-section asymptotic reading holds on the
-  decided cases;
-* stability, Lyapunov stability in the state, contraction, the monotonicity step and the Poincare map's
-  nonexpansiveness: refuted with memory, hold without; the ordered contraction holds with memory.
+Verdicts (readings: kpverify/claims/periodic/statements.py, docs/claims/periodic.md): existence refuted as
+stated (a proven drift), holds with the repaired boundedness hypothesis (also for vector memory);
+uniqueness refuted as stated and in the "unique periodic output" reading, holds without memory; "the
+solution is T-periodic" refuted literally and asymptotically (exact 3T-periodic solutions), the
+numerical-section asymptotic reading holds on the decided cases; stability, Lyapunov stability,
+contraction, the monotonicity step and the Poincare map's nonexpansiveness refuted with memory, hold
+without; the ordered contraction holds with memory.
 """
 
 from conftest import check_holds, check_refuted

@@ -1,9 +1,7 @@
 """The audit end to end, in-process, on two fast claims with a tiny profile (engine.PROFILES is patched).
 
-Also: the counterexample and scenario JSON Schemas.  ``jsonschema`` is not a
-dependency, so the files are checked with the small validator below (the subset
-of draft 2020-12 the schemas use; a test checks they use nothing else), and
-additionally with ``jsonschema`` when it is installed.
+Also: the counterexample and scenario JSON Schemas, checked with ``jsonschema`` (the ``test`` extra);
+a test also checks that they use only the keywords listed in ``SUPPORTED`` (jsonschema ignores unknown ones).
 """
 
 from __future__ import annotations
@@ -16,8 +14,10 @@ import math
 import zlib
 from pathlib import Path
 
+import jsonschema
 import numpy as np
 import pytest
+import referencing
 
 import kpverify
 from kpverify import engine
@@ -46,8 +46,10 @@ def _fast_claim():
 KEYS = [REFUTED] + ([_fast_claim()] if _fast_claim() else [])
 
 
-# --------------------------------------------------------------------------- a small JSON Schema validator
+# --------------------------------------------------------------------------- the JSON Schemas, with jsonschema
 
+#: The keywords the schemas use: jsonschema ignores a keyword it does not know, so a misspelt one
+#: ("requried") would validate everything; ``_walk`` rejects any keyword not in this list.
 SUPPORTED = {"$schema", "$id", "title", "description", "type", "required", "properties", "additionalProperties",
              "items", "minItems", "maxItems", "enum", "const", "anyOf", "oneOf", "allOf", "$ref", "$defs",
              "exclusiveMinimum", "minimum", "minLength"}
@@ -57,85 +59,26 @@ def load_schema(name: str) -> dict:
     return json.loads((SCHEMAS / name).read_text())
 
 
-def _resolve(ref: str, base: str):
-    file, _, frag = ref.partition("#")
-    name = file or base
-    node = load_schema(name)
-    for part in [p for p in frag.split("/") if p]:
-        node = node[part]
-    return node, name
-
-
-def _is_type(x, t: str) -> bool:
-    return {
-        "object": lambda: isinstance(x, dict),
-        "array": lambda: isinstance(x, list),
-        "string": lambda: isinstance(x, str),
-        "number": lambda: isinstance(x, (int, float)) and not isinstance(x, bool),
-        "integer": lambda: isinstance(x, int) and not isinstance(x, bool),
-        "boolean": lambda: isinstance(x, bool),
-        "null": lambda: x is None,
-    }[t]()
-
-
-def _equal(a, b) -> bool:
-    return isinstance(a, bool) == isinstance(b, bool) and a == b
+def _registry():
+    resources = [(s["$id"], referencing.Resource.from_contents(s))
+                 for s in (load_schema("scenario.schema.json"), load_schema("counterexample.schema.json"))]
+    return referencing.Registry().with_resources(resources)
 
 
 def errors(x, schema: dict, base: str = "counterexample.schema.json", path: str = "$") -> list[str]:
-    out = []
-    if "$ref" in schema:
-        target, name = _resolve(schema["$ref"], base)
-        out += errors(x, target, name, path)
-    if "type" in schema:
-        types = schema["type"] if isinstance(schema["type"], list) else [schema["type"]]
-        if not any(_is_type(x, t) for t in types):
-            return out + [f"{path}: expected {types}, got {type(x).__name__}"]
-    if "const" in schema and not _equal(x, schema["const"]):
-        out.append(f"{path}: expected {schema['const']!r}, got {x!r}")
-    if "enum" in schema and not any(_equal(x, e) for e in schema["enum"]):
-        out.append(f"{path}: {x!r} not in {schema['enum']}")
-    if "minLength" in schema and isinstance(x, str) and len(x) < schema["minLength"]:
-        out.append(f"{path}: shorter than {schema['minLength']}")
-    if "exclusiveMinimum" in schema and _is_type(x, "number") and not x > schema["exclusiveMinimum"]:
-        out.append(f"{path}: {x} <= {schema['exclusiveMinimum']}")
-    if "minimum" in schema and _is_type(x, "number") and not x >= schema["minimum"]:
-        out.append(f"{path}: {x} < {schema['minimum']}")
-    if isinstance(x, dict):
-        for key in schema.get("required", []):
-            if key not in x:
-                out.append(f"{path}: missing {key!r}")
-        props = schema.get("properties", {})
-        for key, value in x.items():
-            if key in props:
-                out += errors(value, props[key], base, f"{path}.{key}")
-            elif schema.get("additionalProperties") is False:
-                out.append(f"{path}: unexpected {key!r}")
-            elif isinstance(schema.get("additionalProperties"), dict):
-                out += errors(value, schema["additionalProperties"], base, f"{path}.{key}")
-    if isinstance(x, list):
-        if "minItems" in schema and len(x) < schema["minItems"]:
-            out.append(f"{path}: fewer than {schema['minItems']} items")
-        if "maxItems" in schema and len(x) > schema["maxItems"]:
-            out.append(f"{path}: more than {schema['maxItems']} items")
-        if "items" in schema:
-            for i, v in enumerate(x):
-                out += errors(v, schema["items"], base, f"{path}[{i}]")
-    for sub in schema.get("allOf", []):
-        out += errors(x, sub, base, path)
-    if "anyOf" in schema and all(errors(x, s, base, path) for s in schema["anyOf"]):
-        out.append(f"{path}: matches none of anyOf")
-    if "oneOf" in schema:
-        ok = sum(1 for s in schema["oneOf"] if not errors(x, s, base, path))
-        if ok != 1:
-            out.append(f"{path}: matches {ok} of oneOf (expected exactly 1)")
-    return out
+    """The messages of validating ``x`` against ``schema`` (draft 2020-12), a whole schema file or a part of
+    ``base``; a part keeps the file's $id and $defs, so its references resolve as in the file."""
+    doc = load_schema(base)
+    if "$id" not in schema:
+        schema = {**schema, "$id": doc["$id"], "$defs": {**doc.get("$defs", {}), **schema.get("$defs", {})}}
+    validator = jsonschema.Draft202012Validator(schema, registry=_registry())
+    return sorted(f"{path}{e.json_path[1:]}: {e.message}" for e in validator.iter_errors(x))
 
 
 def _walk(schema, where="$"):
     assert isinstance(schema, dict), where
     unknown = set(schema) - SUPPORTED
-    assert not unknown, f"{where}: keywords the test validator does not know: {unknown}"
+    assert not unknown, f"{where}: keywords outside the list the schemas use (a typo?): {unknown}"
     for key in ("properties", "$defs"):
         for k, sub in schema.get(key, {}).items():
             _walk(sub, f"{where}.{key}.{k}")
@@ -188,7 +131,7 @@ def test_exit_status_progress_and_summary(audit):
     assert f"{REFUTED}: refuted" in err
     assert "Traceback" not in err
     out = audit["stdout"]
-    assert out.splitlines()[0].split() == ["claim", "variant", "verdict", "cases", "margin"]
+    assert out.splitlines()[0].split() == ["claim", "variant", "verdict", "cases", "violation", "certainty"]
     assert "refuted" in out and "took" in out
 
 
@@ -219,23 +162,28 @@ def test_audit_json_structure(audit):
 
 def test_audit_md_sections(audit):
     md, out = audit["md"], audit["out"]
-    assert md.index("## Summary") < md.index(f"## {REFUTED.replace('.', ' (')})")
-    assert "| claim | variant | verdict | cases | margin |" in md
+    assert "| claim | variant | verdict | cases | lhs | bound | violation | certainty |" in md
+    assert "margin" not in md
+    assert md.index("## Summary") < md.index("## By theorem")
     for key in KEYS:
-        cid, variant = key.split(".", 1)
-        assert f"## {cid} ({variant})" in md
-    sec = md[md.index("## boundedness (as-stated)"):]
-    for text in ("**Statement.**", "**Variant:** as-stated", "**Hypotheses (as tested).**", "**Reading.**",
-                 "**Verdict: refuted**", "### Evidence", "cases tried:", "coverage", "largest margin ratio seen:",
-                 "### Minimal counterexample", "- operator:", "- input:", "- gain: K =", "- initial state:",
-                 "- horizon:", "- measured:", f"kpverify replay {out}/counterexamples/{REFUTED}.json"):
-        assert text in sec, text
-    # relative links that resolve inside the output folder
+        assert f"(claims/{key}.md)" in md
+    page = (out / "claims" / f"{REFUTED}.md").read_text()
+    for text in ("# boundedness (as-stated)", "**Statement.**", "**Variant:** as-stated", "**Hypotheses (as tested).**",
+                 "**Reading.**", "**Verdict: refuted**", "## Evidence", "cases tried:", "coverage",
+                 "## Minimal counterexample", "- operator:", "- input:", "- gain: K =", "- initial state:",
+                 "- horizon:", "- measured:", "certainty ratio", f"kpverify replay {out}/counterexamples/{REFUTED}.json",
+                 f"rerun {out}/counterexamples/{REFUTED}.rrd"):
+        assert text in page, text
+    # relative links that resolve inside the output folder, from audit.md and from the claim pages
     import re
 
-    links = re.findall(r"\]\(([^)#]+)\)", md)
-    assert f"counterexamples/{REFUTED}.png" in links and f"counterexamples/{REFUTED}.rrd" in links
+    for key in KEYS:
+        assert (out / "claims" / f"{key}.md").is_file()
+    links = re.findall(r"\]\(([^)#]+)\)", page)
+    assert f"../counterexamples/{REFUTED}.png" in links and f"../counterexamples/{REFUTED}.rrd" in links
     for link in links:
+        assert (out / "claims" / link).resolve().is_file(), link
+    for link in re.findall(r"\]\(([^)#]+)\)", md):
         assert (out / link).is_file(), link
 
 
@@ -251,12 +199,12 @@ def test_counterexample_files(audit):
     (store,) = reader.recordings()
     chunks = list(reader.stream(store=store).to_chunks())
     entities = {c.entity_path for c in chunks}
-    for e in ("/timeseries/u/u", "/timeseries/u/r", "/timeseries/u/e", "/timeseries/u/gamma_l", "/violation/quantity",
-              "/violation/bound", "/phase/uw/curve/gamma_l", "/phase/uw/trajectory/u", "/summary"):
+    for e in ("/state/u/u", "/signals/u/r", "/signals/u/w", "/signals/u/e", "/signals/u/gamma_l", "/violation/quantity",
+              "/violation/bound", "/phase/uw/curve/gamma_l", "/phase/uw/trajectory/u", "/phase/uw/point/u", "/summary"):
         assert e in entities, e
     (summary,) = [c for c in chunks if c.entity_path == "/summary"]
     text = str(summary.to_record_batch()["TextDocument:text"].to_pylist())
-    assert "kpverify replay" in text and "Hypotheses" in text and "margin ratio" in text
+    assert "kpverify replay" in text and "Hypotheses" in text and "certainty ratio" in text
 
 
 def test_every_written_counterexample_validates(audit):
@@ -279,7 +227,7 @@ def test_replay_that_does_not_reproduce_exits_1(audit, tmp_path):
     rec = json.loads((audit["out"] / "counterexamples" / f"{REFUTED}.json").read_text())
     ramp = {"kind": "piecewise_linear", "x": [0.0, 1.0], "y": [0.0, 2.0], "extrapolation": "constant"}
     rec["case"] = dict(rec["case"], operator={"kind": "generalized_play", "left": ramp, "right": ramp},
-                       signal={"kind": "constant", "value": 1.0}, t_end=2.0)
+                       signal={"kind": "constant", "value": 1.0}, t_end=20.0)  # the claim's horizon: it fits
     p = tmp_path / "bounded.json"
     p.write_text(json.dumps(rec))
     rc, out, err = _run_cli(["replay", str(p)])
@@ -361,7 +309,8 @@ def test_a_claim_that_raises_is_reported_not_fatal(tiny, tmp_path):
     (c,) = outcome.doc["claims"]
     assert c["verdict"] == "inconclusive" and "ValueError: boom" in c["error"]
     md = (tmp_path / "audit.md").read_text()
-    assert "inconclusive (error)" in md and "ValueError: boom" in md
+    assert "inconclusive (error)" in md and "the claim raised an error" in md
+    assert "ValueError: boom" in (tmp_path / "claims" / f"{c['key']}.md").read_text()
 
 
 def test_bad_out_and_profile(tiny, tmp_path):
@@ -433,16 +382,16 @@ def test_counterexample_schema_rejects_broken_records(audit):
     assert errors(good, schema) == []
 
 
-def test_with_jsonschema_when_installed(audit):
-    jsonschema = pytest.importorskip("jsonschema")
-    referencing = pytest.importorskip("referencing")
-    scen, cx = load_schema("scenario.schema.json"), load_schema("counterexample.schema.json")
-    registry = referencing.Registry().with_resources(
-        [(s["$id"], referencing.Resource.from_contents(s)) for s in (scen, cx)])
-    validator = jsonschema.Draft202012Validator(cx, registry=registry)
-    jsonschema.Draft202012Validator.check_schema(cx)
-    for f in (audit["out"] / "counterexamples").glob("*.json"):
-        validator.validate(json.loads(f.read_text()))
+@pytest.mark.parametrize("name", ["scenario.schema.json", "counterexample.schema.json"])
+def test_schema_files_are_valid_draft_2020_12(name):
+    jsonschema.Draft202012Validator.check_schema(load_schema(name))
+
+
+def test_the_validator_reports_what_fails():
+    schema = load_schema("scenario.schema.json")
+    assert errors({"schema": "kpverify.scenario"}, schema, "scenario.schema.json")[0].startswith("$: ")
+    assert errors(True, {"const": 1}) != [] and errors(1, {"const": 1}) == []  # a bool is not the number 1
+    assert errors({"K": 0}, schema["properties"]["K"], "scenario.schema.json") != []
 
 
 def test_simulate_in_process(audit, tmp_path):
@@ -475,7 +424,7 @@ def test_warnings_are_counted_not_printed(tiny, tmp_path, capsys):
     (text, n), = c["warnings"].items()
     assert text.startswith("RuntimeWarning: invalid value encountered (test_audit.py:") and n == c["cases"]
     assert "RuntimeWarning" not in capsys.readouterr().err
-    assert "warnings raised during the search" in (tmp_path / "audit.md").read_text()
+    assert "warnings raised during the search" in (tmp_path / "claims" / f"{c['key']}.md").read_text()
 
 
 def test_operator_level_case_plot_and_recording(tmp_path):

@@ -1,21 +1,11 @@
 """Catalogue of bad inputs (issue #6): each class through the Python API and, where it can be said, the CLI.
 
-Every case gives
-
-* an API call that must raise a ``KpverifyError`` that is a ``ValueError``
-  (``ParameterError``) or a ``TypeError`` (``ParameterTypeError``) -- the case says
-  which -- whose message reads ``<param>: expected ...``;
-* where the command line can express the class, a ``kpverify`` invocation (a
-  scenario file written into ``tmp_path`` for ``simulate``, a counterexample
-  file for ``replay``, options of ``audit``) that must exit with status 2 and
-  print exactly one line on stderr, ``kpverify <cmd>: error: ...``, naming the
-  parameter, with no traceback.  The CLI runs in-process (``kpverify.cli.main``);
-  a few representative classes also run as ``python -m kpverify.cli`` subprocesses.
-
-Classes whose ids end in ``[api-only]`` involve a user callable (``CallableSignal``,
-``CallableCurve``) that no JSON file can describe.  Scenario files are written
-with Python's ``json``, which writes and reads the non-standard literals ``NaN``
-and ``Infinity``: a file holding them is rejected naming the field.
+Each case: an API call that must raise ``ParameterError`` (a ValueError) or ``ParameterTypeError`` (a
+TypeError) reading ``<param>: expected ...``; and, where the command line can express the class, a
+``kpverify`` run (in-process; a few as subprocesses) that exits 2 with exactly one stderr line
+``kpverify <cmd>: error: ...`` naming the parameter, no traceback.  Ids ending in ``[api-only]``
+involve a user callable no JSON file can describe; files holding the non-standard literals NaN and
+Infinity are rejected naming the field.
 """
 
 from __future__ import annotations

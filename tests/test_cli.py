@@ -147,25 +147,46 @@ def test_help_lists_the_commands(tmp_path):
         assert opt in proc.stdout
 
 
-def test_no_command_prints_help_and_exits_2(capsys):
+def test_no_command_prints_usage_to_stderr_and_exits_2(capsys):
     assert main([]) == 2
-    assert "audit" in capsys.readouterr().out
+    out, err = capsys.readouterr()
+    assert out == "" and err.startswith("usage: kpverify") and "audit" in err and "a command is required" in err
+
+
+def test_version(capsys):
+    import kpverify
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out == f"kpverify {kpverify.__version__}\n"
+
+
+def _fake_figures(monkeypatch, paths):
+    """A kpverify.figures whose run_figures records its folder (the real one takes ~30 s)."""
+    import contextlib
+
+    import kpverify.figures as real
+
+    calls = []
+    fake = types.ModuleType("kpverify.figures")
+    fake.FiguresProgress = getattr(real, "FiguresProgress", lambda stream: contextlib.nullcontext())
+    fake.run_figures = lambda out_dir, **kw: calls.append(out_dir) or list(paths)
+    monkeypatch.setitem(sys.modules, "kpverify.figures", fake)
+    return calls
 
 
 def test_figures_calls_run_figures(monkeypatch, tmp_path, capsys):
-    calls = []
-    fake = types.ModuleType("kpverify.figures")
-    fake.run_figures = lambda out_dir: calls.append(out_dir) or [tmp_path / "fig3.png"]
-    monkeypatch.setitem(sys.modules, "kpverify.figures", fake)
+    calls = _fake_figures(monkeypatch, [tmp_path / "fig3.png"])
     assert main(["figures", "--out", str(tmp_path)]) == 0
     assert calls == [str(tmp_path)]
     assert "fig3.png" in capsys.readouterr().out
 
 
-def test_figures_without_the_module_says_not_implemented(monkeypatch, tmp_path, capsys):
-    monkeypatch.setitem(sys.modules, "kpverify.figures", None)  # import fails as if the module did not exist
-    assert main(["figures", "--out", str(tmp_path)]) == 3
-    assert "not implemented" in capsys.readouterr().err
+def test_figures_default_folder(monkeypatch, capsys):
+    from kpverify.cli import DEFAULT_OUT
+
+    calls = _fake_figures(monkeypatch, [])
+    assert main(["figures"]) == 0
+    assert calls == [DEFAULT_OUT["figures"]] == ["kpverify-out/figures"]
 
 
 # --------------------------------------------------------------------------- API parameter names -> options
@@ -215,3 +236,104 @@ def test_dt_without_euler_on_the_command_line(tmp_path, capsys):
     assert main(["simulate", str(path), "--dt", "0.01"]) == 2
     assert capsys.readouterr().err == ("kpverify simulate: error: --dt: expected --method euler with it (the reference "
                                        "solver picks its own steps), got 0.01\n")
+
+
+# --------------------------------------------------------------------------- claims, help texts, default folders
+
+
+def test_claims_lists_every_claim(capsys):
+    from kpverify.claims import CLAIMS
+
+    assert main(["claims"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f"{len(CLAIMS)} claims (")
+    for c in CLAIMS.values():
+        assert f"{c.id}  [{c.variant}]" in out
+    lines = out.splitlines()
+    assert all(len(line) <= 120 for line in lines)  # one-line statements
+    assert sum(line.startswith("    paper: ") for line in lines) == len(CLAIMS)
+
+
+def test_claims_json_and_claims_file(capsys):
+    root = Path(__file__).resolve().parents[1]
+    assert main(["claims", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    from kpverify.claims import CLAIMS
+
+    assert [d["key"] for d in doc] == list(CLAIMS)
+    assert all(d["statement"] and d["paper_ref"] for d in doc)
+    assert main(["claims", "--claims-file", str(root / "examples" / "my_claims.py"), "--json"]) == 0
+    assert [d["key"] for d in json.loads(capsys.readouterr().out)] == ["my-sharper-error-bound.as-stated",
+                                                                         "my-output-in-range.as-stated"]
+    assert main(["claims", "--claims-file", str(root / "nope.py")]) == 2
+    assert capsys.readouterr().err.startswith("kpverify claims: error: --claims-file: expected an existing Python")
+
+
+def test_help_texts_without_internals(capsys):
+    from kpverify.cli import COMMANDS
+
+    texts = {}
+    for cmd in ["", *COMMANDS]:
+        with pytest.raises(SystemExit):
+            from kpverify.cli import build_parser
+
+            build_parser().parse_args([cmd, "--help"] if cmd else ["--help"])
+        texts[cmd] = capsys.readouterr().out
+    joined = "\n".join(texts.values())
+    assert "PROFILES" not in joined and "engine." not in joined
+    flat = " ".join(texts["audit"].split())
+    assert "quick (30 cases, ~1 min" in flat and "~2 min on 2 workers" in flat and "hours" in flat
+    for cmd, folder in (("audit", "reports"), ("sweep", "reports/sweep"), ("figures", "reports/figures")):
+        flat = " ".join(texts[cmd].split())
+        assert f"kpverify-out/{cmd}, which git ignores; --out {folder} overwrites the committed" in flat, cmd
+    assert "exit status: 0 the violation reproduces" in " ".join(texts["replay"].split())
+    assert "--claims-file" in texts["replay"] and "--claims-file" in texts["simulate"]
+    assert "--version" in texts[""] and "claims" in texts[""]
+
+
+def test_default_output_folders_are_git_ignored():
+    import shutil
+
+    from kpverify.cli import DEFAULT_OUT
+
+    root = Path(__file__).resolve().parents[1]
+    if shutil.which("git") is None or not (root / ".git").exists():
+        pytest.skip("not a git checkout")
+    for folder in DEFAULT_OUT.values():
+        probe = f"{folder}/audit.json"
+        proc = subprocess.run(["git", "check-ignore", "-q", probe], cwd=root)
+        assert proc.returncode == 0, f"{probe} is not ignored by git"
+        assert not folder.startswith("reports")
+
+
+@pytest.mark.slow
+def test_audit_without_out_leaves_a_copy_of_the_checkout_clean(tmp_path):
+    """``kpverify audit`` with no --out, run in a copy of this checkout, changes nothing git tracks."""
+    import shutil
+
+    root = Path(__file__).resolve().parents[1]
+    if shutil.which("git") is None or not (root / ".git").exists():
+        pytest.skip("not a git checkout")
+    names = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"], cwd=root,
+                           capture_output=True, check=True).stdout.decode().split("\0")
+    copy = tmp_path / "checkout"
+    for name in filter(None, names):
+        if (root / name).is_file():
+            (copy / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(root / name, copy / name)
+    git = ["git", "-c", "user.name=test", "-c", "user.email=test@invalid", "-c", "commit.gpgsign=false"]
+    for argv in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "copy"]):
+        subprocess.run(git + argv, cwd=copy, check=True, capture_output=True)
+    proc = _run(["audit", "--claims", "operator-lipschitz.as-stated", "--profile", "quick"], copy)
+    assert proc.returncode == 0, proc.stderr
+    assert (copy / "kpverify-out" / "audit" / "audit.json").is_file()
+    status = subprocess.run(["git", "status", "--porcelain"], cwd=copy, capture_output=True, text=True, check=True)
+    assert status.stdout == ""
+
+
+def test_sweep_without_out_writes_into_kpverify_out(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["sweep", "--hz", "1", "--K", "10", "--A", "1", "--max-periods", "5", "--executor", "serial"]) == 0
+    assert (tmp_path / "kpverify-out" / "sweep" / "sweep.json").is_file()
+    assert "wrote kpverify-out/sweep/sweep.json" in capsys.readouterr().out
+    assert not (tmp_path / "reports").exists()

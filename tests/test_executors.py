@@ -300,6 +300,40 @@ def test_a_port_that_is_not_a_scheduler(monkeypatch):
     assert time.monotonic() - t0 < 1.0
 
 
+@pytest.mark.slow
+def test_a_server_that_answers_garbage_is_named_plainly():
+    """Something else answering (an 8-byte length prefix of ~2**61): one plain reason, no 'Unable to allocate'."""
+    pytest.importorskip("distributed")
+    import socket
+    import threading
+
+    from kpverify.executors.dask_connect import probe
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(5)
+    addr = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+
+    def answer():
+        for _ in range(3):
+            try:
+                conn, _ = srv.accept()
+            except OSError:
+                return
+            with conn:
+                conn.sendall(b"\x3f" * 64)
+
+    threading.Thread(target=answer, daemon=True).start()
+    try:
+        with pytest.raises(ParameterError) as ei:
+            probe(addr, 2.0)
+    finally:
+        srv.close()
+    why = str(ei.value)
+    assert ei.value.parameter == "scheduler" and "not a dask scheduler" in why, why
+    assert "allocate" not in why and "EiB" not in why, why
+
+
 def test_chunk_size():
     assert chunk_size(100, 2) == 13  # 8 tasks: 4 per worker
     assert chunk_size(100, 2, cap=5) == 5

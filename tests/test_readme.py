@@ -33,3 +33,42 @@ def test_readme_shows_the_two_commands():
     text = README.read_text()
     assert "pip install . && kpverify audit" in text
     assert "pip install '.[test]' && pytest" in text
+
+
+def _python_blocks() -> list[str]:
+    import textwrap
+
+    text = README.read_text()
+    return [textwrap.dedent(b) for _, b in re.findall(r"^( *)```python\n(.*?)^\1```", text, re.S | re.M)]
+
+
+def test_readme_python_blocks_run(capsys):
+    """Every python block of the README runs as shown (the user-claim example prints its verdict)."""
+    blocks = _python_blocks()
+    assert len(blocks) >= 2
+    for i, block in enumerate(blocks):
+        exec(compile(block, f"README.md python block {i + 1}", "exec"), {"__name__": f"readme_block_{i}"})
+    printed = capsys.readouterr().out
+    assert "refuted" in printed.split()  # the claim of your own: "refuted: the conjecture fails"
+
+
+def test_readme_commands_that_write_name_their_folders():
+    text = README.read_text()
+    assert "kpverify-out/audit/" in text and "--out reports" in text
+    assert "examples/my_claims.py" in text and "docs/claims.md" in text
+
+
+#: docs whose python blocks are complete programs (the others show fragments of a larger context)
+RUNNABLE_DOCS = ["operators.md", "signals.md", "solvers.md", "errors.md", "claims.md"]
+
+
+@pytest.mark.parametrize("name", RUNNABLE_DOCS)
+def test_doc_python_blocks_run(name, tmp_path, monkeypatch):
+    import textwrap
+
+    monkeypatch.chdir(tmp_path)  # a block that writes a file writes it here
+    text = (ROOT / "docs" / name).read_text()
+    blocks = [textwrap.dedent(b) for _, b in re.findall(r"^( *)```python\n(.*?)^\1```", text, re.S | re.M)]
+    assert blocks, name
+    for i, block in enumerate(blocks):
+        exec(compile(block, f"docs/{name} python block {i + 1}", "exec"), {"__name__": f"doc_block_{i}"})

@@ -146,13 +146,29 @@ def two_trace_file(tmp_path_factory) -> Path:
 QUANTITIES = ("r", "u", "w", "e", "gamma_l", "gamma_r")
 
 
+def _series(label: str, q: str) -> str:
+    """The entity of a trace's quantity: u in its own view (/state), the rest in /signals."""
+    return f"/{'state' if q == 'u' else 'signals'}/{label}/{q}"
+
+
+def _phase_point(chunks, label: str) -> tuple[np.ndarray, np.ndarray]:
+    """(t in seconds, (u, w) positions) of the moving phase point of a trace."""
+    ts, ps = [], []
+    for rb in chunks[f"/phase/uw/point/{label}"]:
+        if "t" in rb.schema.names:
+            ts.append(rb.column("t").cast("int64").to_numpy() * 1e-9)
+            ps += [row[0] for row in rb.column("Points2D:positions").to_pylist()]
+    assert ts, f"/phase/uw/point/{label} has no rows on timeline t"
+    return np.concatenate(ts), np.array(ps)
+
+
 def test_one_trace_entities_and_row_counts(one_trace_file):
     reader = RrdReader(one_trace_file)
     (store,) = reader.recordings()
     assert store.application_id == "kpverify"
     assert store.recording_id.startswith("kpverify-")
     chunks = _chunks(one_trace_file)
-    expected_series = {f"/timeseries/solution/{q}" for q in QUANTITIES}
+    expected_series = {_series("solution", q) for q in QUANTITIES}
     expected_static = {"/phase/uw", "/phase/uw/curve/gamma_l", "/phase/uw/curve/gamma_r",
                        "/phase/uw/trajectory/solution", "/phase/uw/initial", "/summary"}
     assert expected_series | expected_static <= set(chunks)
@@ -160,14 +176,24 @@ def test_one_trace_entities_and_row_counts(one_trace_file):
     assert "/phase/uw/violation" not in chunks
     tr = _trace("solution")
     for q in QUANTITIES:
-        t, y = _temporal(chunks, f"/timeseries/solution/{q}")
+        t, y = _temporal(chunks, _series("solution", q))
         assert len(t) == N
         np.testing.assert_allclose(t, tr.t, atol=1e-9)  # ns resolution
-    _, e = _temporal(chunks, "/timeseries/solution/e")
+    _, e = _temporal(chunks, _series("solution", "e"))
     np.testing.assert_array_equal(e, tr.r - tr.w)
     # static entities live on no timeline
     for entity in expected_static:
         assert all("t" not in rb.schema.names for rb in chunks[entity])
+    # the phase point (u(t), w(t)) is indexed by time: one position per sample
+    t, uw = _phase_point(chunks, "solution")
+    np.testing.assert_allclose(t, tr.t, atol=1e-9)
+    np.testing.assert_allclose(uw, np.column_stack([tr.u, tr.w]), rtol=1e-6, atol=1e-7)
+
+
+def test_single_trace_series_are_named_by_quantity_only(one_trace_file):
+    chunks = _chunks(one_trace_file)
+    names = {q: _static(chunks, _series("solution", q), "SeriesLines:names") for q in QUANTITIES}
+    assert names["u"] == ["u"] and names["r"] == ["r"], names
 
 
 def test_markdown_and_blueprint_present(one_trace_file):
@@ -184,7 +210,7 @@ def test_markdown_and_blueprint_present(one_trace_file):
             if "ViewBlueprint:class_identifier" in rb.schema.names:
                 views[rb.column("ViewBlueprint:space_origin").to_pylist()[0][0]] = rb.column(
                     "ViewBlueprint:class_identifier").to_pylist()[0][0]
-    assert views == {"/timeseries": "TimeSeries", "/phase": "2D", "/summary": "TextDocument"}
+    assert views == {"/signals": "TimeSeries", "/state": "TimeSeries", "/phase": "2D", "/summary": "TextDocument"}
     assert "/viewport" in bchunks
     assert _static(bchunks, "/time_panel", "TimePanelBlueprint:timeline") == ["t"]
 
@@ -192,7 +218,7 @@ def test_markdown_and_blueprint_present(one_trace_file):
 def test_no_gamma_series_for_vector_memory(tmp_path):
     path = write_recording(tmp_path / "vec.rrd", traces=[_trace("solution", gammas=False)], curves=[], markdown="")
     chunks = _chunks(path)
-    assert "/timeseries/solution/u" in chunks
+    assert _series("solution", "u") in chunks
     assert not any("gamma" in e for e in chunks)
     _rrd_verify(path)
 
@@ -201,7 +227,9 @@ def test_two_traces_with_violation(two_trace_file):
     chunks = _chunks(two_trace_file)
     for label in ("u1", "u2"):
         for q in QUANTITIES:
-            assert len(_temporal(chunks, f"/timeseries/{label}/{q}")[0]) == N
+            assert len(_temporal(chunks, _series(label, q))[0]) == N
+        assert len(_phase_point(chunks, label)[0]) == N
+    assert _static(chunks, _series("u2", "u"), "SeriesLines:names") == ["u (u2)"]
     a, b = _trace("u1"), _trace("u2", shift=0.01)
     t, du = _temporal(chunks, "/difference/u")
     assert len(t) == N
@@ -236,7 +264,7 @@ def test_two_traces_with_violation(two_trace_file):
         for rb in rbs:
             if "ViewBlueprint:space_origin" in rb.schema.names:
                 origins.add(rb.column("ViewBlueprint:space_origin").to_pylist()[0][0])
-    assert origins == {"/timeseries", "/violation", "/difference", "/phase", "/summary"}
+    assert origins == {"/signals", "/state", "/violation", "/difference", "/phase", "/summary"}
 
 
 def test_different_time_grids_difference_on_overlap(tmp_path):
@@ -266,7 +294,7 @@ def test_downsampling_keeps_first_last_and_violation(tmp_path):
     v = ViolationArrays("q", tr.t, tr.u, 1.0, t_violation=tv)
     path = write_recording(tmp_path / "long.rrd", traces=[tr], curves=[], markdown="", violation=v, max_samples=1000)
     chunks = _chunks(path)
-    t, u = _temporal(chunks, "/timeseries/u1/u")
+    t, u = _temporal(chunks, "/state/u1/u")
     assert 1000 <= len(t) <= 1002
     assert np.all(np.diff(t) >= 0)
     np.testing.assert_allclose(t[[0, -1]], tr.t[[0, -1]], atol=1e-9)
@@ -282,7 +310,7 @@ def test_downsampling_keeps_first_last_and_violation(tmp_path):
 
 def test_short_series_are_not_downsampled(tmp_path):
     path = write_recording(tmp_path / "s.rrd", traces=[_trace("u1", n=500)], markdown="", max_samples=500)
-    assert len(_temporal(_chunks(path), "/timeseries/u1/u")[0]) == 500
+    assert len(_temporal(_chunks(path), "/state/u1/u")[0]) == 500
 
 
 # --------------------------------------------------------------------------- determinism
@@ -455,7 +483,7 @@ def test_default_threshold_200k(tmp_path):
     n = 200_001  # one more than MAX_SAMPLES: thinned to exactly MAX_SAMPLES rows
     tr = _trace("u1", n=n, gammas=False)
     path = write_recording(tmp_path / "big.rrd", traces=[tr], markdown="")
-    t, u = _temporal(_chunks(path), "/timeseries/u1/u")
+    t, u = _temporal(_chunks(path), "/state/u1/u")
     assert len(t) == MAX_SAMPLES
     np.testing.assert_array_equal(u[[0, -1]], tr.u[[0, -1]])
 

@@ -13,6 +13,7 @@ from kpverify.report import (
     github_anchor,
     num,
     render_audit,
+    render_report,
     text_table,
 )
 
@@ -96,64 +97,98 @@ META = {"kpverify_version": "0.1.0", "profile": "quick", "profile_settings": {"m
         "seed": 7, "elapsed_seconds": 12.5, "workers": 2}
 
 
-def test_summary_table_comes_first_and_links_to_sections():
-    md = render_audit(_entries(), meta=META)
-    summary = md.index("## Summary")
-    first_section = md.index("## boundedness (as-stated)")
-    assert summary < first_section
-    table = md[summary:first_section]
-    assert "| claim | variant | verdict | cases | margin |" in table
-    assert "| [boundedness](#boundedness-as-stated) | as-stated | **refuted** | 9 | 2 |" in table
-    assert "| [boundedness](#boundedness-repaired) | repaired | holds | 30 | 1 |" in table
-    assert "| [periodic](#periodic-as-stated) | as-stated | inconclusive | 0 | — |" in table
-    # every link target is a heading's GitHub anchor
-    anchors = {github_anchor(h) for h in re.findall(r"^## (.+)$", md, flags=re.M)}
-    for target in re.findall(r"\]\(#([^)]+)\)", table):
-        assert target in anchors
-    assert "profile **quick**" in md and "seed 7" in md and "1 refuted, 1 hold, 1 inconclusive" in md
+def _pages():
+    return render_report(_entries(), meta=dict(META, out_label="reports"))
 
 
-def test_claim_section_has_statement_variant_reading_verdict_evidence():
-    md = render_audit(_entries(), meta=META)
-    sec = md[md.index("## boundedness (as-stated)"):md.index("## boundedness (repaired)")]
-    for text in ("**Verdict: refuted** — certified counterexample", "> the solution u(t) is bounded",
+def test_audit_md_is_short_defines_every_column_and_links_to_claim_pages():
+    pages = _pages()
+    assert set(pages) == {"audit.md", "claims/boundedness.as-stated.md", "claims/boundedness.repaired.md",
+                          "claims/periodic.as-stated.md"}
+    md = pages["audit.md"]
+    assert md == render_audit(_entries(), meta=dict(META, out_label="reports"))
+    table = md[md.index("## Summary"):md.index("Columns:")]
+    header = "| claim | variant | verdict | cases | lhs | bound | violation | certainty |"
+    assert header in table
+    assert "| [boundedness](claims/boundedness.as-stated.md) | as-stated | **refuted** | 9 | 10 | 0 | 10 | 2.7e+11 |" in table
+    assert "| [boundedness](claims/boundedness.repaired.md) | repaired | holds | 30 | — | — | — | — |" in table
+    assert "| [periodic](claims/periodic.as-stated.md) | as-stated | inconclusive | 0 | — | — | — | — |" in table
+    assert "margin" not in md  # the undefined margin ratio is gone
+    for column in [c.strip() for c in header.strip("|").split("|")]:
+        assert f"- **{column}**: " in md, column  # every column is defined
+    # one paragraph per theorem, naming each variant's verdict and linking its page
+    para = md[md.index("## By theorem"):]
+    assert para.count("**boundedness** (Boundedness theorem): ") == 1
+    assert "[as-stated](claims/boundedness.as-stated.md) **refuted** after 9 cases — violation 10" in para
+    assert "[repaired](claims/boundedness.repaired.md) **holds** after 30 cases" in para
+    assert "**periodic**" in para
+    assert "profile **quick**" in md and "seed 7" in md and "3 claims: 1 refuted, 1 holds, 1 inconclusive" in md
+    assert "relative to the folder the audit ran in" in md
+    assert len(md) < 6000  # the long form lives on the claim pages
+    for link in re.findall(r"\]\(([^)#]+)\)", md):
+        assert link in pages, link
+
+
+def test_singular_counts():
+    md = render_audit([_entries()[0]], meta=META)
+    assert "1 claim: 1 refuted, 0 hold, 0 inconclusive." in md
+    assert "1 claims" not in md
+
+
+def test_claim_page_has_statement_variant_reading_verdict_evidence():
+    pages = _pages()
+    sec = pages["claims/boundedness.as-stated.md"]
+    for text in ("# boundedness (as-stated)", "[← the audit](../audit.md)",
+                 "**Verdict: refuted** — certified counterexample", "> the solution u(t) is bounded",
                  "**Variant:** as-stated", "**Hypotheses (as tested).** curves with values in [0, c]",
-                 "**Reading.** Bounded", "### Evidence", "cases tried: 9 (9 decided", "largest margin ratio seen: 2",
+                 "**Reading.** Bounded", "## Evidence", "cases tried: 9 (9 decided",
                  "search seed: 123", "undecided cases: none", "| signal | constant (32) |", "| K | 1e1 (24) |"):
         assert text in sec, text
     assert "**Rationale.**" not in sec  # as-stated without a rationale
-    rep = md[md.index("## boundedness (repaired)"):md.index("## periodic (as-stated)")]
+    rep = pages["claims/boundedness.repaired.md"]
     assert "**Rationale.** Added hypothesis" in rep
     assert "undecided cases: outside the repaired hypotheses (2)" in rep
-    assert "### Minimal counterexample" not in rep
+    assert "## Minimal counterexample" not in rep and "## Commands" not in rep
 
 
-def test_counterexample_in_words_numbers_plot_and_replay():
-    md = render_audit(_entries(), meta=META)
-    sec = md[md.index("## boundedness (as-stated)"):md.index("## boundedness (repaired)")]
-    assert "### Minimal counterexample" in sec
+def test_counterexample_in_words_numbers_plot_and_commands():
+    sec = _pages()["claims/boundedness.as-stated.md"]
+    assert "## Minimal counterexample" in sec
     for text in ("generalized play with gamma_l = piecewise linear through (0, 0), (1, 0.5), constant beyond",
                  "gamma_r = piecewise linear through (0, 0), (1, 0.25)", "input: constant r(t) = 1", "K = 10",
-                 "u0 = 0.125, w0 = 0", "horizon: t in [0, 20]", "= **10** against `0` = **0**", "margin ratio 2",
+                 "u0 = 0.125, w0 = 0", "horizon: t in [0, 20]", "= **10** against the bound `0` = **0**",
+                 "violation lhs - bound = 10", "certainty ratio (violation / combined error estimate of both methods) 2.7e+11",
                  "where: t = 3.5", "delta = 1", "certificate: ratio 2.7e+11"):
         assert text in sec, text
-    assert "![boundedness (as-stated): time series and phase plane](counterexamples/boundedness.as-stated.png)" in sec
-    assert "[Rerun recording](counterexamples/boundedness.as-stated.rrd)" in sec
-    assert "kpverify replay reports/counterexamples/boundedness.as-stated.json" in sec
+    assert "margin" not in sec
+    assert "![boundedness (as-stated): time series and phase plane](../counterexamples/boundedness.as-stated.png)" in sec
+    assert "[Rerun recording](../counterexamples/boundedness.as-stated.rrd)" in sec
+    # replay and viewer commands relative to the same folder (the one the audit ran in)
+    cmds = sec[sec.index("## Commands"):]
+    assert "kpverify replay reports/counterexamples/boundedness.as-stated.json" in cmds
+    assert "rerun reports/counterexamples/boundedness.as-stated.rrd" in cmds
     assert '"kind": "generalized_play"' in sec  # exact parameters
-    # relative links only
-    for link in re.findall(r"\]\(([^)#]+)\)", md):
-        assert not link.startswith("/") and "://" not in link
+    for link in re.findall(r"\]\(([^)#]+)\)", sec):  # relative links only, from claims/
+        assert link.startswith("../") and "://" not in link
+
+
+def test_commands_in_the_report_folder_itself():
+    entry = _entries()[0]
+    entry.replay_command = "kpverify replay counterexamples/boundedness.as-stated.json"
+    page = render_report([entry], meta=dict(META, out_label="."))["claims/boundedness.as-stated.md"]
+    assert "rerun counterexamples/boundedness.as-stated.rrd" in page and "the report folder itself" in page
 
 
 def test_uncertified_violation_and_error_are_labelled():
-    rec = dict(RECORD, certificate=dict(RECORD["certificate"], certified=False))
+    rec = dict(RECORD, certificate=dict(RECORD["certificate"], certified=False, ratio=3.0))
     res = ClaimResult("x.as-stated", "x", "as-stated", "inconclusive", 3, 3, 1.5, reason="violation found but not certified",
                       counterexample=rec)
-    md = render_audit([ReportEntry(res, dict(CLAIM, id="x"), error="Traceback ...\nValueError: boom")], meta=META)
-    assert "### Violation found (not certified)" in md
-    assert "ValueError: boom" in md
-    assert "inconclusive (error)" in md
+    pages = render_report([ReportEntry(res, dict(CLAIM, id="x"), error="Traceback ...\nValueError: boom")], meta=META)
+    page = pages["claims/x.as-stated.md"]
+    assert "## Violation found (not certified)" in page
+    assert "ValueError: boom" in page
+    assert "inconclusive (error)" in pages["audit.md"]
+    assert "| 10 | 0 | 10 | 3 |" in pages["audit.md"]  # the certainty ratio below 100 is shown as it is
 
 
 def test_two_solution_and_operator_cases_in_words():
@@ -182,7 +217,9 @@ def test_numbers_and_objects():
 
 def test_text_table_is_aligned():
     out = text_table(_entries()).splitlines()
-    assert out[0].split() == ["claim", "variant", "verdict", "cases", "margin"]
+    assert out[0].split() == ["claim", "variant", "verdict", "cases", "violation", "certainty"]
     assert set(out[1]) <= {"-", " "}
-    assert out[2].split() == ["boundedness", "as-stated", "refuted", "9", "2"]
-    assert out[4].split() == ["periodic", "as-stated", "inconclusive", "0", "—"]
+    assert out[2].split() == ["boundedness", "as-stated", "refuted", "9", "10", "2.7e+11"]
+    assert out[4].split() == ["periodic", "as-stated", "inconclusive", "0", "—", "—"]
+    widths = {len(line) for line in out[:2]}
+    assert len(widths) == 1

@@ -8,7 +8,7 @@ from fractions import Fraction
 import mpmath as mp
 import numpy as np
 import pytest
-from hypothesis import example, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
 from kpverify.signals import PAPER_FIG5_HZ, Constant, PiecewiseLinearSignal, SaturatingBurst, Sine, Step, Sum
@@ -111,9 +111,12 @@ def test_vectorised_shapes_and_sample():
 # ---------------------------------------------------------------------------------------------
 # derivative
 # ---------------------------------------------------------------------------------------------
-def _fd_check(s, ts):
-    # the step and the tolerance follow the continuous part: a Sum with a jump has lipschitz inf, but its
-    # sine terms still set the truncation error h^2 |r^(3)| / 6
+def _fd_check(s, ts) -> int:
+    """Check s' against central differences at the times ts away from breakpoints; return how many were checked.
+
+    The step and the tolerance follow the continuous part: a Sum with a jump has lipschitz inf, but its
+    sine terms still set the truncation error h^2 |r^(3)| / 6."""
+    checked = 0
     terms = s.terms if isinstance(s, Sum) else (s,)
     L = sum(x.lipschitz for x in terms if math.isfinite(x.lipschitz)) or 1.0
     h = 1e-4 / max(1.0, L, *[getattr(x, "omega", 1.0) or 1.0 for x in terms])
@@ -126,6 +129,8 @@ def _fd_check(s, ts):
         ht = min(h, 1e-4 * t)  # the cusp of t^n, n < 1 (a burst), has r^(3) ~ t^(n-3): the step shrinks with t
         fd = (s(t + ht) - s(t - ht)) / (2 * ht)
         assert abs(fd - s.derivative(t)) <= 1e-5 * (L + abs(s(t)) + 1.0), (s, t, fd, s.derivative(t))
+        checked += 1
+    return checked
 
 
 @HYP
@@ -133,7 +138,9 @@ def _fd_check(s, ts):
 @example(s=Sum([Sine(0.0, 1.0, 28.0, 0.0), Step(0.0, 2.0, 0.0, 1.0)]), ts=[1.0])  # h from omega = 28, not from inf
 @example(s=SaturatingBurst(1.0, 0.0, 0.5, 0.5, 1.0, 0.0, 0.0), ts=[0.015625])  # t^0.5: h = 1e-4 was 2.8e-5 off
 def test_derivative_matches_finite_differences(s, ts):
-    _fd_check(s, ts)
+    # a draw whose every time lies next to a breakpoint checks nothing: it is filtered, and Hypothesis's
+    # filter_too_much health check fails the test when most draws are (not suppressed in HYP)
+    assume(_fd_check(s, ts) > 0)
 
 
 @HYP
@@ -165,4 +172,4 @@ def test_derivative_is_the_right_derivative_at_breakpoints():
     np.testing.assert_array_equal(PL.derivative(np.array([0.0, 0.5, 1.0, 3.0])), [4.0, -6.0, 0.75, 0.0])
     np.testing.assert_array_equal(PLP.derivative(np.array([1.5, 2.0, 2.5])), [4.0, -6.0, 2.0])
     assert Step(2, 0.1).derivative(0.1) == 0.0
-    _fd_check(CALLABLE, [0.3, 1.7, 4.2])
+    assert _fd_check(CALLABLE, [0.3, 1.7, 4.2]) == 3

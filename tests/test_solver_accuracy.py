@@ -1,41 +1,33 @@
-"""Accuracy of kpverify.solve against an independent 40-digit solver (tests/highprec.py).
+"""Accuracy of kpverify.solve against highprec, the independent 40-digit solver (tests/highprec/).
 
-* the reference method agrees with highprec to <= 1e-9 (u and the output w = H(u), absolute, at
-  ~50 uniform times plus the solver's own points) on the paper's three numerical cases with the
-  MSMA model, on randomised scenarios and on adversarial event configurations;
-* its error estimate is honest: the true error stays below ``sol.error_estimate`` every time;
-* no turning point found by highprec is missing from the reference's events;
-* forward Euler converges at first order to the reference;
-* for a linear H the steady-state error amplitude of the sine case is the first-order high-pass
-  prediction A w / sqrt(w^2 + (kK)^2);
-* highprec itself is checked against closed-form solutions and against itself at other orders.
+Here: the comparison (``compare``, ``assert_accurate``), the paper's three numerical cases with the
+MSMA model, and randomised scenarios.  Required: the reference method agrees with highprec to <= 1e-9
+(u and w = H(u), absolute, at ~50 uniform times plus the solver's own points), the true error stays
+below ``sol.error_estimate``, and no turning point of highprec is missing from the reference's events.
+Adversarial events and a sensitive flow: test_solver_accuracy_events.py; forward Euler and linear H:
+test_solver_accuracy_analytic.py; highprec checked against closed forms: test_solver_accuracy_highprec.py.
 
-Run ``python tests/test_solver_accuracy.py`` for the table of errors and estimates that
-docs/solvers.md quotes.  ``KPVERIFY_ACCURACY_EXAMPLES`` sets the number of randomised
-examples (default 8).
+``python tests/test_solver_accuracy.py [--random N]`` prints the table docs/solvers.md quotes;
+``KPVERIFY_ACCURACY_EXAMPLES`` sets the number of randomised examples (default 8).
 """
 
 from __future__ import annotations
 
-import functools
-import math
 import os
 import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import mpmath
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from scipy.optimize import minimize_scalar
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from highprec import HighPrecSolver, solve_highprec  # noqa: E402
+from highprec import solve_highprec  # noqa: E402
 
-from kpverify import GeneralizedPlay, MSMAModel, ParallelPlays, PiecewiseLinear, Play  # noqa: E402
+from kpverify import GeneralizedPlay, MSMAModel, ParallelPlays, PiecewiseLinear  # noqa: E402
 from kpverify.signals import (  # noqa: E402
     Constant,
     PiecewiseLinearSignal,
@@ -228,254 +220,14 @@ def test_random_scenarios_agree_with_highprec(scenario):
 
 
 # ---------------------------------------------------------------------------------------------
-# adversarial event configurations
-# ---------------------------------------------------------------------------------------------
-OMEGA = 2.0 * math.pi
-PLAY1 = GeneralizedPlay(PiecewiseLinear.linear(1.0, 1.0), PiecewiseLinear.linear(1.0, -1.0))  # play of half-width 1
-# gamma_r flat at level 1 on [1, 2], gamma_l flat at level 1 on [0, 1]
-FLAT = GeneralizedPlay(PiecewiseLinear([-1.0, 0.0, 1.0, 2.0], [0.0, 1.0, 1.0, 2.0]),
-                       PiecewiseLinear([0.0, 1.0, 2.0, 3.0], [0.0, 1.0, 1.0, 2.0]))
-# gamma_r with a knot at u = 1 (level 0): slope 1 below, 0.2 above
-KNOT = GeneralizedPlay(PiecewiseLinear([-4.0, -1.0, 1.0], [-3.0, 0.0, 0.4], "linear"),
-                       PiecewiseLinear([-2.0, 1.0, 3.0], [-3.0, 0.0, 0.4], "linear"))
-
-
-def _adversarial():
-    cases = {}
-    # Double graze: inside the play (H = w = 0) u = (K A / omega) sin(omega t); with K A / omega = 1
-    # u reaches gamma_r's level point u = 1 exactly at its maximum, where e = r - w = 0 turns, and
-    # gamma_l's level point u = -1 exactly at its minimum: turn and piece events coincide.
-    K = 10.0
-    for d in (0.0, 1e-12, -1e-12, 1e-8):
-        cases[f"double graze d={d:g}"] = (PLAY1, Sine(0.0, OMEGA / K * (1 + d), OMEGA, math.pi / 2), K, 0.0, 1.6, 0.0)
-    # e grazes 0 tangentially: r = -A + A cos(omega t) <= 0 touches w = 0 at every period (eps = 0),
-    # or crosses it for a few microseconds (eps > 0), or stays below by 1e-12 (eps < 0).
-    for eps in (0.0, 1e-12, -1e-12):
-        cases[f"tangent e=0 eps={eps:g}"] = (PLAY1, Sine(-0.5 + eps, 0.5, 3 * OMEGA, math.pi / 2), 5.0, 0.0, 1.0, 0.0)
-    # r peaks exactly at the level of gamma_r's knot (the equilibrium touches the knot), large K
-    cases["peak r at knot level K=50"] = (KNOT, Sine(-0.5, 0.5, OMEGA, -math.pi / 2), 50.0, 0.0, 1.5, None)
-    # e = 0 held: at rest from t = 0 (PL input constant at the equilibrium), then moving, holding again
-    hold = PiecewiseLinearSignal([0.0, 0.3, 0.8, 1.2, 1.5], [1.0, 1.0, 2.0, 2.0, 1.0])  # H(3) = Gamma_r(3) = 1
-    cases["rest then ramp (MSMA)"] = (MSMAModel(), hold, 10.0, 3.0, 2.0, None)
-    # e = 0 reached exactly mid-run (u inside the play, r ramps down to w and holds)
-    down_hold = PiecewiseLinearSignal([0.0, 0.2, 0.4, 0.8, 1.0, 1.3], [0.5, 0.5, 0.0, 0.0, -0.5, 0.0])
-    cases["hold at e=0 mid-run"] = (PLAY1, down_hold, 2.0, 0.0, 1.5, 0.0)
-    # e -> 0 exponentially into a flat of gamma_r at the input's level, e falls below rounding
-    cases["approach flat K=100"] = (FLAT, PiecewiseLinearSignal([0.0, 0.3], [0.0, 1.0]), 100.0, 0.0, 3.0, None)
-    # constant input exactly at the level of the curves' flats, from several states
-    for u0, w0 in ((1.5, None), (0.5, None), (2.5, 1.8), (0.0, 1.0)):
-        cases[f"flat = constant u0={u0} w0={w0}"] = (FLAT, Constant(1.0), 10.0, u0, 1.5, w0)
-    # a jump of r reverses the motion
-    cases["step jump reverses"] = (FLAT, Step(-0.5, 0.4, 0.0, 1.5), 10.0, 0.5, 1.5, None)
-    return cases
-
-
-ADVERSARIAL = _adversarial()
-
-
-@pytest.mark.parametrize("name", list(ADVERSARIAL))
-def test_adversarial_events(name):
-    op, r, K, u0, t_end, w0 = ADVERSARIAL[name]
-    c = compare(name, op, r, K=K, u0=u0, t_end=t_end, w0=w0)
-    assert_accurate(c)
-    if name.startswith("double graze"):
-        assert len(c.hp.turn_times()) == 3  # the extrema at t = 1/4, 3/4, 5/4
-    if name == "tangent e=0 eps=1e-12":
-        assert len(c.hp.turn_times()) >= 4  # it does cross: two turns around each of 2 maxima
-    if name in ("flat = constant u0=1.5 w0=None", "flat = constant u0=0.0 w0=1.0"):  # e = 0 from t = 0
-        assert [e.kind for e in c.sol.events] == ["rest"] and np.all(c.sol.u == 0.0 + u0)
-
-
-def test_turn_just_before_a_jump():
-    """Play(0.5), r = sin(2 pi t) + 2 [t >= 0.443], K = 5: u turns at t = 0.3934, 0.05 s before r jumps up.
-
-    Regression: the turn search evaluated g at the window end with the post-jump r(t_win), whose sign
-    masked the sign change (error 3e-2 against an estimate of 2e-12); fixed by the left limit.
-    """
-    c = compare("turn before jump", Play(0.5), Sum([Sine(0.0, 1.0, OMEGA), Step(2.0, 0.443, 0.0, 0.0)]),
-                K=5.0, u0=0.0, t_end=1.0)
-    assert abs(c.hp.turn_times()[0] - 0.39338583) < 1e-6  # highprec sees the turn
-    assert_accurate(c)
-
-
-# A sensitive flow: a steep play (curves 3u -+ 0.6) driven by a small fast sine.  u oscillates by
-# K A / omega = 0.03 inside the play and grazes a boundary curve once per period; the map over one
-# period then expands differences by a factor ~ K * 3 * period > 2 (like forward Euler with the
-# period as its step), so perturbations grow ~1e8-fold in 2 s.  No double-precision solver can be
-# accurate to its rounding level here; an error estimate must say so.
-SENSITIVE = (GeneralizedPlay(PiecewiseLinear.linear(3.0, 0.6), PiecewiseLinear.linear(3.0, -0.6)),
-             Sine(0.0, 0.1, 160.0), 50.0, 0.0, 2.0)
-SENSITIVE_TIMES = np.linspace(0.0, 2.0, 21)
-
-
-@functools.lru_cache(maxsize=None)
-def _sensitive_hp(du0: float):
-    op, r, K, u0, t_end = SENSITIVE
-    return solve_highprec(op, r, K=K, u0=u0 + du0, t_end=t_end, times=SENSITIVE_TIMES)
-
-
-def test_sensitive_flow_is_resolved_by_highprec():
-    """The exact flow amplifies a 1e-20 change of u0 (and of w0 = gamma_r(u0)) to > 1e-13 at t = 2.
-
-    highprec resolves it (the change stays < 1e-10, so its own ~1e-32 errors are amplified to < 1e-20).
-    """
-    a, b = _sensitive_hp(0.0), _sensitive_hp(1e-20)
-    d = np.abs(a.u - b.u)
-    assert d[0] == pytest.approx(1e-20, rel=1e-6)
-    assert 1e-13 < d[-1] < 1e-10
-
-
-def _sensitive_error(mode: str):
-    op, r, K, u0, t_end = SENSITIVE
-    sol = solve(op, r, K=K, u0=u0, t_end=t_end, error_estimate=mode)
-    hp = _sensitive_hp(0.0)
-    u, w = sol.at(SENSITIVE_TIMES)
-    return max(np.max(np.abs(u - hp.u)), np.max(np.abs(w - hp.w))), sol.error_estimate
-
-
-@pytest.mark.xfail(strict=True, reason="the default ('budget') error estimate ignores the amplification of local "
-                   "(rounding) errors by the flow: on a sensitive scenario the true error is 2e-7 against an "
-                   "estimate of 3e-10 (error_estimate='sensitivity' covers it)")
-def test_budget_error_estimate_honest_on_a_sensitive_flow():
-    err, est = _sensitive_error("budget")
-    assert err <= est, (err, est)
-
-
-def test_sensitivity_error_estimate_honest_on_a_sensitive_flow():
-    err, est = _sensitive_error("sensitivity")
-    assert 1e-9 < err <= est, (err, est)
-    assert est < 1e-1  # still says something
-
-
-# ---------------------------------------------------------------------------------------------
-# forward Euler: first order
-# ---------------------------------------------------------------------------------------------
-def test_euler_converges_at_first_order():
-    op, r, K, t_end = MSMAModel(), Sine.paper_fig5(1.0), 10.0, 1.0
-    ref = solve(op, r, K=K, u0=0.0, t_end=t_end)
-    dts = [1e-3, 5e-4, 2.5e-4, 1.25e-4]
-    common = np.linspace(0.0, t_end, 201)  # on every grid (multiples of 5e-3)
-    u_ref, w_ref = ref.at(common)
-    errs = []
-    for dt in dts:
-        e = solve(op, r, K=K, u0=0.0, t_end=t_end, method="euler", dt=dt)
-        idx = np.searchsorted(e.t, common - 1e-12)
-        assert np.allclose(e.t[idx], common, atol=1e-12, rtol=0)
-        errs.append(max(np.max(np.abs(e.u[idx] - u_ref)), np.max(np.abs(e.w[idx] - w_ref))))
-    slope = np.polyfit(np.log(dts), np.log(errs), 1)[0]
-    assert 0.9 <= slope <= 1.1, (slope, errs)
-    local = np.diff(np.log(errs)) / np.diff(np.log(dts))
-    assert np.all((local > 0.9) & (local < 1.1)), local
-
-
-# ---------------------------------------------------------------------------------------------
-# linear H: first-order high-pass
-# ---------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("k,K,hz", [(1.0, 10.0, 1.0), (0.5, 50.0, 10.0), (2.0, 10.0, 0.5)])
-def test_linear_h_high_pass_amplitude(k, K, hz):
-    """H(u) = k u: e = r - k u obeys e' = r' - kK e, so e is r high-passed, |e| -> A w / sqrt(w^2 + (kK)^2)."""
-    op = GeneralizedPlay(PiecewiseLinear.linear(k), PiecewiseLinear.linear(k))
-    r = Sine.from_hz(1.1, 1.0, hz, -math.pi / 2)
-    lam, period = k * K, 2 * math.pi / r.omega
-    t_ss = 30.0 / lam  # the transient e^{-lam t} is below 1e-13 after t_ss
-    t_end = t_ss + period
-    sol = solve(op, r, K=K, u0=0.0, t_end=t_end)
-    tt = np.linspace(t_ss, t_end, 401)
-    e = sol.error_at(r, tt)
-    peaks = []
-    for sign in (1.0, -1.0):
-        i = int(np.argmax(sign * e))
-        a, b = tt[max(i - 1, 0)], tt[min(i + 1, tt.size - 1)]
-        res = minimize_scalar(lambda t: -sign * float(sol.error_at(r, t)[0]), bounds=(a, b), method="bounded",
-                              options={"xatol": 1e-12})
-        peaks.append(-res.fun)
-    pred = r.amplitude * r.omega / math.sqrt(r.omega ** 2 + lam ** 2)
-    for amp in peaks:  # both the max and the -min: the DC part of r is fully rejected
-        assert abs(amp / pred - 1) <= 1e-6, (amp, pred)
-
-
-# ---------------------------------------------------------------------------------------------
-# highprec checks itself
-# ---------------------------------------------------------------------------------------------
-def test_highprec_linear_h_closed_form():
-    """H = k u, r = A0 + A sin(w t + phi): u in closed form, to 1e-25."""
-    k, K, A0, A, w, phi, u0 = 0.75, 20.0, 0.4, 1.3, 7.0, 0.3, -0.2
-    op = GeneralizedPlay(PiecewiseLinear.linear(k), PiecewiseLinear.linear(k))
-    times = np.linspace(0.0, 1.5, 7)
-    res = solve_highprec(op, Sine(A0, A, w, phi), K=K, u0=u0, t_end=1.5, times=times)
-    with mpmath.workdps(40):
-        k, K, A0, A, w, phi, u0 = (mpmath.mpf(v) for v in (k, K, A0, A, w, phi, u0))
-        lam = k * K
-        for t, u in zip(times, res.u_mp):
-            t = mpmath.mpf(t)
-            ex = mpmath.exp(-lam * t)
-            th = w * t + phi
-            periodic = lam * mpmath.sin(th) - w * mpmath.cos(th)
-            start = lam * mpmath.sin(phi) - w * mpmath.cos(phi)
-            exact = u0 * ex + K * A0 * (1 - ex) / lam + K * A * (periodic - ex * start) / (lam ** 2 + w ** 2)
-            assert abs(u - exact) < 1e-25
-
-
-def test_highprec_play_step_closed_form():
-    """Play(a) from u = w = 0 under r = R: u = K R t until u = a, then u = R + a - R exp(-K (t - t1))."""
-    a, R, K = 0.5, 2.0, 3.0
-    times = np.linspace(0.0, 1.0, 11)
-    res = solve_highprec(Play(a), Constant(R), K=K, u0=0.0, w0=0.0, t_end=1.0, times=times)
-    with mpmath.workdps(40):
-        t1 = mpmath.mpf(a) / (K * R)
-        for t, u, w in zip(times, res.u_mp, res.w_mp):
-            t = mpmath.mpf(t)
-            exact = K * R * t if t <= t1 else R + a - R * mpmath.exp(-K * (t - t1))
-            assert abs(u - exact) < 1e-28
-            assert abs(w - max(0, exact - a)) < 1e-28
-    assert {e.kind for e in res.events} == {"piece"}  # gamma_r reached at u = a (and its knot u = 1 passed)
-    assert any(abs(e.u - a) < 1e-15 and abs(e.t - a / (K * R)) < 1e-15 for e in res.events)
-
-
-def test_highprec_pure_integral_sparse_series():
-    """Inside a play (H = w constant) u = u0 + K int_0^t (r - w): checked by mpmath.quad.
-
-    The burst with n = 6 has a sparse Taylor series at t = 0 (only every 6th coefficient); an
-    earlier step-size rule that looked at the last two coefficients ran one step across the
-    whole rise of t^6/(h^6 + t^6) and was off by 1e-3 here.
-    """
-    op = GeneralizedPlay(PiecewiseLinear([-0.048, 0.289], [0.202, 1.316], "linear"),
-                         PiecewiseLinear([1.666, 2.003], [-0.229, 0.885], "linear"))
-    r = SaturatingBurst(-1.351, 0.214, 6.0, 0.39, 0.061, 2.152, 242.798)
-    K, u0, t_end = 0.1015, 1.757, 1.0
-    times = np.linspace(0.0, t_end, 6)
-    res = solve_highprec(op, r, K=K, u0=u0, t_end=t_end, times=times)
-    with mpmath.workdps(40):
-        a1, h, sig, mu, om = (mpmath.mpf(v) for v in (-1.351, 0.39, 0.061, 2.152, 242.798))
-        c = mpmath.mpf(0.214) / (sig * mpmath.sqrt(2 * mpmath.pi))
-        w = res.w_mp[0]
-
-        def f(t):
-            return a1 * t ** 6 / (h ** 6 + t ** 6) + c * mpmath.exp(-(t - mu) ** 2 / (2 * sig ** 2)) * mpmath.sin(om * t)
-        for t, u, wt in zip(times, res.u_mp, res.w_mp):
-            assert wt == w  # H stays inside the play
-            exact = u0 + K * (mpmath.quad(f, mpmath.linspace(0, t, 9)) - w * t) if t > 0 else mpmath.mpf(u0)
-            assert abs(u - exact) < 1e-25
-
-
-def test_highprec_is_converged():
-    """Lower order and looser tolerance give the same answer on the Fig. 4 input (a Taylor-truncation check)."""
-    op, r = MSMAModel(), SaturatingBurst.paper_fig4()
-    times = np.linspace(0.0, 0.6, 13)
-    a = HighPrecSolver(op.to_dict(), r.to_dict(), 50.0).solve(0.0, None, 0.6, times)
-    b = HighPrecSolver(op.to_dict(), r.to_dict(), 50.0, order=20, tol=1e-24).solve(0.0, None, 0.6, times)
-    diff = max(abs(x - y) for x, y in zip(a.u_mp + a.w_mp, b.u_mp + b.w_mp))
-    assert diff < 1e-20
-    assert len(a.turn_times()) == len(b.turn_times()) >= 1
-
-
-# ---------------------------------------------------------------------------------------------
 # the table docs/solvers.md quotes
 # ---------------------------------------------------------------------------------------------
 def main(argv=None) -> None:  # pragma: no cover - a report, not a test
     """Print the per-scenario table; ``--random N`` adds N randomised scenarios (hypothesis draws)."""
     import argparse
     import warnings
+
+    from test_solver_accuracy_events import ADVERSARIAL
 
     ap = argparse.ArgumentParser()
     ap.add_argument("--random", type=int, default=0)

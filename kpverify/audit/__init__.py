@@ -8,8 +8,8 @@ The engine (``engine.run_claim``) decides every verdict; this package runs the c
 * ``counterexamples/<id>.<variant>.{json,rrd,png}`` for each certified counterexample, and
   ``<id>.<variant>.candidate.*`` for a violation the certification did not confirm (``artifacts``).
 
-Modules: ``running`` (one claim, many claims, seeds), ``progress`` (stderr), ``artifacts``
-(counterexample files), ``document`` (audit.json, resuming), ``campaign`` (``run_audit``).
+Modules: ``running`` (claims, seeds), ``progress`` (stderr), ``artifacts`` (counterexample files),
+``document`` (audit.json, resuming), ``campaign`` (``run_audit``), ``environment``, ``check`` (``--check``).
 """
 
 from .campaign import PUBLIC_PROFILES, AuditOutcome, check_out_dir, check_workers, profile_settings, run_audit

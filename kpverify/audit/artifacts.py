@@ -17,9 +17,10 @@ def rel(path: Path, root: Path) -> str:
     return path.relative_to(root).as_posix()
 
 
-def replay_command(out_label: str, rel_json: str) -> str:
+def replay_command(out_label: str, rel_json: str, claim=None) -> str:
     target = f"{out_label.rstrip('/')}/{rel_json}" if out_label not in ("", ".") else rel_json
-    return f"kpverify replay {shlex.quote(target)}"
+    source = getattr(claim, "claims_file", None)  # a claim of the user's file (claims.user_file)
+    return f"kpverify replay {shlex.quote(target)}" + (f" --claims-file {shlex.quote(source)}" if source else "")
 
 
 def write_counterexample(out: Path, out_label: str, claim, result) -> tuple[dict, list, str]:
@@ -39,7 +40,7 @@ def write_counterexample(out: Path, out_label: str, claim, result) -> tuple[dict
     json_path = base / f"{stem}.json"
     write_json_atomic(json_path, record)
     files["json"] = rel(json_path, out)
-    cmd = replay_command(out_label, files["json"])
+    cmd = replay_command(out_label, files["json"], claim)
     try:
         case = case_from_dict(record["case"])
         ev = record.get("evaluation") or {}
@@ -58,7 +59,7 @@ def write_counterexample(out: Path, out_label: str, claim, result) -> tuple[dict
         notes.append(f"could not draw the plot: {type(exc).__name__}: {exc}")
     try:
         # the recording names the file relative to the report folder, so it does not depend on where that is
-        in_report = replay_command(".", files["json"]) + "   # from the report folder"
+        in_report = replay_command(".", files["json"], claim) + "   # from the report folder"
         md = counterexample_markdown(record, replay_command=in_report, error_estimate=view.error_estimate,
                                      notes=view.notes)
         rrd = write_view_recording(base / f"{stem}.rrd", view, md)

@@ -15,13 +15,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import engine
-from ..errors import ParameterError
+from ..errors import KpverifyError, ParameterError
 from ..executors import check_workers
-from ..io import writable_folder, write_json_atomic, write_text_atomic
+from ..io import writable_folder, write_bytes_atomic, write_json_atomic, write_text_atomic
 from ..jsonvalues import encode
-from ..report import ReportEntry, render_audit, text_table
+from ..report import ReportEntry, render_report, text_table
 from .artifacts import replay_command, write_counterexample
-from .document import Finished, ResumeState, build_doc, claim_entry, unfinished_result
+from .document import Finished, ResumeState, build_doc, claim_entry, file_sha256, unfinished_result
+from .environment import describe
 from .progress import Progress
 from .running import claim_seed, run_claims
 
@@ -37,8 +38,39 @@ def profile_settings(profile: str) -> dict:
 
 
 def check_out_dir(out, param: str = "out") -> Path:
-    """Create ``out`` (and its counterexamples folder) and check that it takes files."""
+    """Create ``out`` (and its counterexamples folder) and check that it takes files ('' is refused)."""
     return writable_folder(out, param, subfolders=("counterexamples",))
+
+
+def check_executor(workers, scheduler, executor) -> None:
+    """Everything about where the claims run that can fail, checked before the report is first written:
+    the executor kind, and the scheduler (a dask.distributed install, and a scheduler answering at it)."""
+    from ..executors import CONNECT_TIMEOUT_S, DASK_MISSING, KINDS, check_scheduler, distributed_available
+
+    scheduler = check_scheduler(scheduler)
+    if executor not in KINDS:
+        raise ParameterError("kind", f"one of {list(KINDS)}", executor)
+    if scheduler is None:
+        return
+    if executor not in ("auto", "dask"):
+        raise ParameterError("scheduler", f"no scheduler with the {executor!r} executor (only with dask)", scheduler)
+    if not distributed_available():
+        raise ParameterError("scheduler", DASK_MISSING, scheduler)
+    from ..executors.dask_connect import probe
+
+    probe(scheduler, CONNECT_TIMEOUT_S)
+
+
+def _complete_report(out_dir: Path) -> dict:
+    """The bytes of a complete report in ``out_dir`` ({} if there is none): put back if this run never starts."""
+    try:
+        from ..io import load_json
+
+        if load_json(out_dir / "audit.json").get("status") != "complete":
+            return {}
+        return {name: (out_dir / name).read_bytes() for name in ("audit.json", "audit.md") if (out_dir / name).is_file()}
+    except Exception:  # noqa: BLE001 - no report, or not one of ours: nothing to keep
+        return {}
 
 
 @dataclass
@@ -78,9 +110,11 @@ class _Report:
 
     def add(self, claim, fin: Finished) -> None:
         if fin.replay_command is None and fin.run.result.counterexample and fin.files.get("json"):
-            fin.replay_command = replay_command(self.label, fin.files["json"])
+            fin.replay_command = replay_command(self.label, fin.files["json"], claim)
         if fin.entry is None:
             fin.entry = claim_entry(fin.run, claim, seed=self.seed, files=fin.files, notes=fin.notes)
+            if fin.files.get("json"):  # what --resume checks before it trusts the file
+                fin.entry["counterexample_sha256"] = file_sha256(self.out / fin.files["json"])
         self.finished[claim.key] = fin
 
     def entries(self) -> list[ReportEntry]:
@@ -110,8 +144,13 @@ class _Report:
         meta = {"kpverify_version": self.version, "profile": self.profile, "profile_settings": self.settings,
                 "seed": self.seed, "elapsed_seconds": elapsed + self.earlier_seconds,
                 "workers": self.run.get("workers", 1), "records": records, "status": doc["status"],
-                "interrupted": interrupted, "claims_file": self.claims_file}
-        paths = {"md": write_text_atomic(self.out / "audit.md", render_audit(entries, meta=meta)),
+                "interrupted": interrupted, "claims_file": self.claims_file, "out_label": self.label,
+                "environment": describe(doc["environment"])}
+        pages = render_report(entries, meta=meta)
+        for rel_path, text in pages.items():
+            if rel_path != "audit.md":
+                write_text_atomic(self.out / rel_path, text)
+        paths = {"md": write_text_atomic(self.out / "audit.md", pages["audit.md"]),
                  "json": write_json_atomic(self.out / "audit.json", doc)}
         return doc, entries, paths
 
@@ -122,7 +161,7 @@ def _interruption(exc: BaseException) -> str:
     return f"stopped by an error: {type(exc).__name__}: {(str(exc).splitlines() or [''])[0][:200]}"
 
 
-def run_audit(claims, *, profile: str = "default", seed: int = 0, out="reports", workers: int = 1,
+def run_audit(claims, *, profile: str = "default", seed: int = 0, out="kpverify-out/audit", workers: int = 1,
               progress: Progress | None = None, out_label: str | None = None, scheduler: str | None = None,
               executor: str = "auto", claims_file=None, resume: ResumeState | None = None) -> AuditOutcome:
     """Run ``claims`` with an engine profile and write the report into ``out`` (see the module docstring).
@@ -132,8 +171,10 @@ def run_audit(claims, *, profile: str = "default", seed: int = 0, out="reports",
     """
     settings = profile_settings(profile)
     check_workers(workers)
+    check_executor(workers, scheduler, executor)  # all of it before the first write
     claims = list({c.key: c for c in claims}.values())
     out_dir = check_out_dir(out)
+    previous = _complete_report(out_dir) if resume is None else {}
     label = out_label if out_label is not None else str(out)
     by_key = {c.key: c for c in claims}
     report = _Report(claims, out_dir, label, profile=profile, settings=settings, seed=seed, claims_file=claims_file,
@@ -146,10 +187,13 @@ def run_audit(claims, *, profile: str = "default", seed: int = 0, out="reports",
             if key in by_key:
                 report.add(by_key[key], fin)
     pending = [c for c in claims if c.key not in report.finished]
+    resumed = set(report.finished)
     if progress is not None:
         what = f"{len(pending)} of {len(claims)} claims to run (resuming)" if resume is not None else f"{len(claims)} claims"
         progress.message(f"kpverify audit: {what}, profile {profile}, seed {seed}, "
                          f"{workers} worker{'s' if workers > 1 else ''} -> {out_dir}")
+        for note in (resume.warnings if resume is not None else []):
+            progress.message(f"kpverify audit: warning: {note}")
         for c in claims:
             if c.key in report.finished:
                 fin = report.finished[c.key]
@@ -171,7 +215,11 @@ def run_audit(claims, *, profile: str = "default", seed: int = 0, out="reports",
     except BaseException as exc:
         if progress is not None:
             progress.close()
-        report.write(interrupted=_interruption(exc))
+        if previous and isinstance(exc, KpverifyError) and not (set(report.finished) - resumed):
+            for name, data in previous.items():  # the run never started: the complete report stays
+                write_bytes_atomic(out_dir / name, data)
+        else:
+            report.write(interrupted=_interruption(exc))
         raise
     if progress is not None:
         progress.close()

@@ -1,15 +1,18 @@
 """``audit.json``: building it from claim runs, and reading it back to resume an audit.
 
 Layout (schema ``kpverify.audit`` version 2): run settings that change results at the top
-(profile, its settings, seed, the user's claims file), ``status`` ``complete`` or
+(profile, its settings, seed, the user's claims file), the ``environment`` (package versions,
+``environment.py``), ``status`` ``complete`` or
 ``partial``, ``summary`` counts, one entry per claim in audit order -- a finished claim's
 verdict and evidence, or ``{"verdict": "unfinished"}`` for one not run yet -- then ``run``
 (workers, executor, output label, interruption) and ``timing``: the two keys that
-``strip_timing`` drops, so that two audits with the same seed and profile compare equal.
+``strip_timing`` drops (with ``environment``), so that two audits with the same seed and profile
+compare equal.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,12 +21,13 @@ from .. import engine
 from ..errors import ParameterError
 from ..io import load_json
 from ..jsonvalues import decode_float_or_nan, encode
+from .environment import environment, resume_problems
 from .running import ClaimRun, claim_seed
 
 AUDIT_SCHEMA = "kpverify.audit"
 AUDIT_SCHEMA_VERSION = 2
 #: Keys of audit.json (top level and per claim) that hold timings or run settings, not results.
-NON_RESULT_KEYS = ("timing", "run")
+NON_RESULT_KEYS = ("timing", "run", "environment")
 VERDICTS = ("holds", "refuted", "inconclusive", "unfinished")
 
 
@@ -56,6 +60,7 @@ def claim_entry(run: ClaimRun, claim, *, seed: int, files: dict, notes: list) ->
         "key": result.key,
         "verdict": result.verdict,
         "cases": result.cases,
+        "shrink_steps": result.shrink_steps,
         "decided": result.decided,
         "within_error": result.within_error,
         "max_margin_ratio": encode(result.max_margin_ratio),
@@ -104,6 +109,7 @@ def build_doc(claims, finished: dict, *, profile: str, settings: dict, seed: int
         "profile_settings": encode(settings),
         "seed": int(seed),
         "claims_file": None if claims_file is None else str(claims_file),
+        "environment": environment(),
         "status": "complete" if counts["unfinished"] == 0 else "partial",
         "summary": counts,
         "claims": entries,
@@ -126,6 +132,7 @@ class ResumeState:
     keys: list
     claims_file: str | None
     finished: dict  # key -> Finished (only claims whose files are all present)
+    warnings: list = field(default_factory=list)  # e.g. other plotting/recording versions than the audit's
 
 
 def load_resume(out, *, version: str) -> ResumeState:
@@ -145,6 +152,10 @@ def load_resume(out, *, version: str) -> ResumeState:
     if doc.get("kpverify_version") != version:
         raise ParameterError("resume", f"an audit written by kpverify {version} (results of another version "
                              "would be mixed in)", f"{path} (kpverify {doc.get('kpverify_version')!r})")
+    refusals, warnings = resume_problems(doc.get("environment"))
+    if refusals:
+        raise ParameterError("resume", "an audit that ran on the installed versions (results of others would be "
+                             "mixed in; start a new audit, or install its versions)", f"{path} ({'; '.join(refusals)})")
     entries = doc.get("claims")
     if not isinstance(entries, list) or not all(isinstance(e, dict) and isinstance(e.get("key"), str)
                                                 for e in entries):
@@ -155,14 +166,47 @@ def load_resume(out, *, version: str) -> ResumeState:
     for e in entries:
         if e.get("verdict") == "unfinished":
             continue
-        try:
-            fin = _finished_from_entry(p, e)
-        except (KeyError, TypeError, ValueError):
-            continue  # an entry we cannot trust is run again
-        if fin is not None:
-            finished[e["key"]] = fin
+        why = doubt(p, e)
+        fin = None
+        if why is None:
+            try:
+                fin = _finished_from_entry(p, e)
+            except (KeyError, TypeError, ValueError) as exc:
+                why = f"its entry does not read ({type(exc).__name__}: {str(exc)[:80]})"
+        if fin is None:  # an entry we cannot trust is run again, and the user is told why
+            warnings.append(f"{e['key']}: run again: {why or 'its counterexample file is missing'}")
+            continue
+        finished[e["key"]] = fin
     return ResumeState(p, doc, doc["profile"], doc["seed"], [e["key"] for e in entries], doc.get("claims_file"),
-                       finished)
+                       finished, warnings)
+
+
+def file_sha256(path) -> str:
+    """The SHA-256 of a file (recorded beside each counterexample file: ``--resume`` checks it)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def doubt(out: Path, e: dict) -> str | None:
+    """Why a finished entry of a partial audit.json cannot be trusted (its claim is run again), or None."""
+    if e.get("verdict") not in VERDICTS[:3]:
+        return f"verdict {e.get('verdict')!r} is not one of {list(VERDICTS[:3])}"
+    counts = {k: e.get(k) for k in ("cases", "decided", "within_error")}
+    if not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in counts.values()):
+        return f"its counts {counts} are not integers >= 0"
+    if counts["decided"] > counts["cases"] or counts["within_error"] > counts["cases"]:
+        return f"its counts {counts} exceed its cases"
+    files = e.get("files") or {}
+    if not isinstance(files, dict) or not all(isinstance(v, str) for v in files.values()):
+        return "its files are not a map of names"
+    if e.get("verdict") == "refuted" and not files.get("json"):
+        return "it is refuted but names no counterexample file"
+    if files.get("json"):
+        cx = out / files["json"]
+        if not cx.is_file():
+            return f"its counterexample file {files['json']} is missing"
+        if e.get("counterexample_sha256") != file_sha256(cx):
+            return f"its counterexample file {files['json']} does not match the SHA-256 recorded beside it"
+    return None
 
 
 def _finished_from_entry(out: Path, e: dict) -> Finished | None:
@@ -178,6 +222,7 @@ def _finished_from_entry(out: Path, e: dict) -> Finished | None:
         coverage=dict(e["coverage"]), undecided_reasons=dict(e["undecided_reasons"]),
         within_error=int(e["within_error"]), counterexample=record,
         elapsed=float(timing.get("elapsed_seconds") or 0.0), work_units=float(e.get("work_units") or 0.0),
+        shrink_steps=int(e.get("shrink_steps") or 0),
     )
     cpu = timing.get("cpu_seconds")
     run = ClaimRun(result, e.get("error"), math.nan if cpu is None else float(cpu), dict(e.get("warnings") or {}))

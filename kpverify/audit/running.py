@@ -7,6 +7,7 @@ in which order, in how many processes, or on how loaded the machine is.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 import traceback
@@ -20,6 +21,7 @@ from .. import engine
 from ..dynamics import REFERENCE, as_method
 from ..interrupts import check as check_interrupt
 from .progress import Progress
+from .ticks import FileTicks, TickReader
 
 
 def claim_seed(seed: int, key: str) -> int:
@@ -92,9 +94,10 @@ def _short(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text}"[:300]
 
 
-def _task(claim, settings: dict, seed: int) -> ClaimRun:
-    """One claim in a worker (module level, so every executor can ship it)."""
-    return run_one(claim, settings, seed)
+def _task(claim, settings: dict, seed: int, tick_folder: str | None = None) -> ClaimRun:
+    """One claim in a worker (module level, so every executor can ship it); its case count goes to
+    ``tick_folder`` (:mod:`.ticks`) when given."""
+    return run_one(claim, settings, seed, FileTicks(tick_folder, claim.key) if tick_folder else None)
 
 
 def run_claims(claims, settings: dict, seed: int, *, workers: int = 1, scheduler: str | None = None,
@@ -121,13 +124,14 @@ def run_claims(claims, settings: dict, seed: int, *, workers: int = 1, scheduler
 
     from ..executors import TaskFailure, make_executor
 
+    ticks = TickReader(progress, [c.key for c in claims]) if progress is not None and progress.live else None
     with make_executor(workers=min(workers, len(claims)) if scheduler is None else workers, scheduler=scheduler,
-                       kind=executor) as ex:
+                       kind=executor) as ex, ticks or contextlib.nullcontext():
         if progress:
             progress.message(f"  running on {ex.description}")
         # (a claim from a --claims-file lives in a module dask workers cannot import: the executor
         # ships such modules by value)
-        tasks = [(c, settings, seed) for c in claims]
+        tasks = [(c, settings, seed) + ((ticks.folder,) if ticks else ()) for c in claims]
         for i, value in ex.imap_unordered(_task, tasks):
             check_interrupt()
             claim = claims[i]

@@ -3,6 +3,7 @@
 The file is imported as a module.  Its claims are the ``CLAIMS`` list (or dict) it defines,
 or else one instance of every ``Claim`` subclass defined in it (instantiated without
 arguments).  Anything that goes wrong is one ``ParameterError`` naming ``--claims-file``.
+Each claim loaded gets a ``claims_file`` attribute: the path as given.
 """
 
 from __future__ import annotations
@@ -43,6 +44,8 @@ def load_claims_file(path, *, param: str = PARAM) -> list[Claim]:
             text = exc.msg or text
         raise ParameterError(param, "a Python file that imports", f"{p}: {type(exc).__name__}{where}: {text}") from None
     claims = _collect(module, p, param)
+    for c in claims:  # the report's replay command names the file again (``kpverify replay --claims-file``)
+        c.claims_file = str(path)
     keys = [c.key for c in claims]
     dupes = sorted({k for k in keys if keys.count(k) > 1})
     if dupes:

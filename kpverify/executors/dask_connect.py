@@ -63,6 +63,9 @@ def _identify(address: str, timeout: float) -> str | None:
         text = str(exc).splitlines()[0] if str(exc) else ""
         if isinstance(exc, TimeoutError) or "Timeout" in type(exc).__name__:
             return f"no answer from a dask scheduler within {timeout:g} s"
+        if isinstance(exc, (MemoryError, OverflowError, ValueError, EOFError)):
+            # dask's framing read a length prefix out of bytes that were not a dask message
+            return "not a dask scheduler: something else answers there (its reply is not a dask message)"
         return f"not a dask scheduler: {type(exc).__name__}{': ' + text if text else ''}"
     finally:
         pool.shutdown(wait=False)

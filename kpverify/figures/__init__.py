@@ -12,8 +12,8 @@ from .common import E_FLOOR, FIG5_HZ, FIT_MIN, GAINS, PAPER_TEXT, SLOW_SOLVE_S
 from .fig3 import fig3_case
 from .fig4 import fig4_case
 from .fig5 import PLOT_MAX_PERIODS, fig5_case, fig5_slopes, linear_prediction, steady_state_case
-from .run import compute_figures, run_figures
+from .run import FiguresProgress, compute_figures, figure_steps, run_figures
 
-__all__ = ["E_FLOOR", "FIG5_HZ", "FIT_MIN", "GAINS", "PAPER_TEXT", "PLOT_MAX_PERIODS", "SLOW_SOLVE_S",
+__all__ = ["E_FLOOR", "FIG5_HZ", "FiguresProgress", "figure_steps", "FIT_MIN", "GAINS", "PAPER_TEXT", "PLOT_MAX_PERIODS", "SLOW_SOLVE_S",
            "compute_figures", "fig3_case", "fig4_case", "fig5_case", "fig5_slopes", "linear_prediction",
            "run_figures", "steady_state_case"]

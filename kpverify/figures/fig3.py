@@ -8,7 +8,7 @@ import numpy as np
 
 from ..signals import Step
 from .common import E_FLOOR, FIT_MIN, call_str, e_at, sample_grid, timed_solve
-from .plotting import error_plot, new_fig, save_png
+from .plotting import error_plot, legend_outside, new_fig, save_png
 
 
 def fig3_case(op, K: float, t_end: float = 3.0, n: int = 3000, notes=None) -> dict:
@@ -99,7 +99,7 @@ def assess_fig3(cases):
 def plot_fig3(cases, out):
     paths = []
     fig, ax, _ = error_plot(cases, "Fig. 3(a): control error, step r = 2 at t = 0.1 s", "e(t) = r(t) - H(u)(t)")
-    ax.legend()
+    legend_outside(fig, ax, extra=1.4)
     paths.append(save_png(fig, out / "fig3a_error.png"))
     fig, ax = new_fig()
     for c in cases:
@@ -118,7 +118,7 @@ def plot_fig3(cases, out):
     ax.set_ylabel("ln |e(t)|")
     ax.set_title("Fig. 3(b): logarithmic convergence (points with e = 0 omitted)")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=6.5)
+    legend_outside(fig, ax, extra=2.2, fontsize=6.5)
     paths.append(save_png(fig, out / "fig3b_log_error.png"))
     return paths
 

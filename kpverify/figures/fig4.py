@@ -8,7 +8,7 @@ import numpy as np
 
 from ..signals import SaturatingBurst
 from .common import call_str, e_at, sample_grid, timed_solve
-from .plotting import error_plot, new_fig, save_png
+from .plotting import error_plot, legend_outside, new_fig, save_png
 
 
 def fig4_case(op, K: float, t_end: float = 3.0, n: int = 1500, notes=None) -> dict:
@@ -69,7 +69,7 @@ def plot_fig4(cases, out):
     ax.grid(True, alpha=0.3)
     paths.append(save_png(fig, out / "fig4a_input.png"))
     fig, ax, _ = error_plot(cases, "Fig. 4(b): control error")
-    ax.legend()
+    legend_outside(fig, ax, extra=1.4)
     paths.append(save_png(fig, out / "fig4b_error.png"))
     return paths
 

@@ -16,7 +16,7 @@ from ..dynamics import steady_state
 from ..operators.msma import MSMAModel
 from ..signals import Sine
 from .common import GAINS, SLOW_SOLVE_S, call_str, e_at, sample_grid, timed_solve
-from .plotting import error_plot, new_fig, save_png
+from .plotting import error_plot, legend_outside, new_fig, save_png
 
 #: the time plot (Fig. 5(b)) shows e(t) from rest until the orbit is reached, at most this many periods
 PLOT_MAX_PERIODS = 20
@@ -186,7 +186,7 @@ def plot_fig5(cases, slopes, out, hz_b=1.0):
     ax.set_title("Fig. 5(a): steady-state max |e| vs frequency"
                  + (f"\n(no verified orbit, not shown: {', '.join(unsettled)})" if unsettled else ""), fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    legend_outside(fig, ax, extra=2.4)
     paths.append(save_png(fig, out / "fig5a_max_error.png"))
     shown = [c for c in cases if c["hz"] == hz_b]
     fig, ax, lines = error_plot(shown, f"Fig. 5(b): control error at f = {hz_b:g} Hz, from rest")

@@ -1,4 +1,5 @@
-"""The figures' plotting helpers: a new figure, e(t) of several gains, PNG bytes written atomically."""
+"""The figures' plotting helpers: a new figure, e(t) of several gains, a legend outside the axes, PNG bytes
+written atomically."""
 
 from __future__ import annotations
 
@@ -35,3 +36,18 @@ def error_plot(cases, title: str, ylabel: str = "e(t)"):
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
     return fig, ax, lines
+
+
+def legend_outside(fig, ax, extra: float = 2.4, width: int = 34, **kw):
+    """The legend of ``ax`` right of the axes, where it covers no data: the figure grows by ``extra`` inches
+    for it and long labels are wrapped to ``width`` characters."""
+    import textwrap
+
+    handles, labels = ax.get_legend_handles_labels()
+    w, h = fig.get_size_inches()
+    fig.set_size_inches(w + extra, h)
+    fig.subplots_adjust(left=0.8 / (w + extra), right=(w - 0.2) / (w + extra))
+    kw.setdefault("fontsize", 7)
+    return ax.legend(handles, [textwrap.fill(t, width) for t in labels], loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                     borderaxespad=0.0, **kw)
+

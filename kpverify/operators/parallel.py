@@ -391,8 +391,9 @@ class KPOperator(ParallelPlays):
     array whose strictly upper triangle is used.  Weights >= 0.  At most ``MAX_NODES`` nodes.
     """
 
-    #: n (n - 1) / 2 hysterons are built, one Python object each: 500 nodes is ~125 000 of them.
-    MAX_NODES = 500
+    #: n (n - 1) / 2 hysterons, one Python object each, every one advanced at every event of a solve: 50 nodes
+    #: (1225 hysterons) take ~10-20 s for a few periods of a sine (docs/errors.md, "Limits"); 500 took hours.
+    MAX_NODES = 50
 
     def __init__(self, s_min: float, s_max: float, n: int, a: float, weights=None, *, strict: bool = False):
         self.s_min = finite_float("s_min", s_min)

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import math
+
 from ..curves import curve_from_dict
+from ..curves.serialization import MAX_CURVE_MAGNITUDE
 from ..errors import KpverifyError, ParameterError, ParameterTypeError, prefixed
 from .base import HysteresisOperator
 from .generalized_play import GeneralizedPlay, Play, SaturatedPlay
@@ -81,6 +84,7 @@ def operator_from_dict(data: dict, name: str = "operator") -> HysteresisOperator
     """
     if not isinstance(data, dict) or "kind" not in data:
         raise ParameterTypeError(name, "a dict with a 'kind' field", data)
+    _check_magnitudes(data, name)
     kind = data["kind"]
     if not isinstance(kind, str) or kind not in _FIELDS:
         raise ParameterError(f"{name}.kind", f"one of {list(OPERATOR_KINDS)}", kind)
@@ -88,11 +92,43 @@ def operator_from_dict(data: dict, name: str = "operator") -> HysteresisOperator
     allowed = required | _OPTIONAL.get(kind, set()) | {"kind", "strict"}
     missing = sorted(required - set(data))
     if missing:
-        raise ParameterTypeError(f"{name} ({kind})", f"the fields {sorted(required)}", f"missing {missing}")
-    extra = sorted(set(data) - allowed)
+        raise ParameterTypeError(f"{name}.{missing[0]}", f"a value (a field of a {kind!r} operator: "
+                                 f"{sorted(required)})", "nothing (missing field)")
+    extra = [k for k in data if k not in allowed]
     if extra:
-        raise ParameterTypeError(f"{name} ({kind})", f"only the fields {sorted(allowed)}", f"unknown {extra}")
+        raise ParameterTypeError(f"{name}.{extra[0]}", f"a known field of a {kind!r} operator (one of "
+                                 f"{sorted(allowed)})", "an unknown field")
     try:
         return build(data, name)
     except KpverifyError as exc:
         raise prefixed(exc, name) from None
+
+
+def _check_magnitudes(node, path: str) -> None:
+    """ParameterError naming the field of the first number above MAX_CURVE_MAGNITUDE in an operator's dict:
+    its widths, levels and knots become curve knots, which the plays step 1.0 beyond (|x| << 2**53)."""
+    stack = [(node, path)]
+    while stack:
+        value, where = stack.pop()
+        if isinstance(value, dict):
+            stack.extend((v, f"{where}.{k}") for k, v in value.items())
+        elif isinstance(value, list):
+            if value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+                for i, v in enumerate(value):
+                    if _too_big(v):
+                        raise ParameterError(where, f"entries of magnitude at most {MAX_CURVE_MAGNITUDE:g} in an "
+                                             "operator", f"{_shown(v)} at index {i}")
+            else:
+                stack.extend((v, f"{where}[{i}]") for i, v in enumerate(value))
+        elif isinstance(value, (int, float)) and not isinstance(value, bool) and _too_big(value):
+            raise ParameterError(where, f"a number of magnitude at most {MAX_CURVE_MAGNITUDE:g} in an operator",
+                                 _shown(value))
+
+
+def _shown(v) -> str:
+    return f"{float(v):g}" if abs(v) < 1e308 else "a huge integer"
+
+
+def _too_big(v) -> bool:
+    """|v| above the limit; NaN and inf are left to the constructors (which say "finite")."""
+    return abs(v) > MAX_CURVE_MAGNITUDE and not (isinstance(v, float) and not math.isfinite(v))

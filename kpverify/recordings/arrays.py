@@ -26,7 +26,7 @@ class RecordingError(KpverifyError, RuntimeError):
 class TraceArrays:
     """One solution trajectory sampled at times ``t`` (all arrays 1-D, same length >= 2).
 
-    ``label`` names the trace in entity paths (``timeseries/<label>/...``); it must be
+    ``label`` names the trace in entity paths (``signals/<label>/...``, ``state/<label>/u``); it must be
     non-empty and use only ``A-Z a-z 0-9 _ . -``.  ``t`` must be non-decreasing
     (repeated times are allowed).  ``w`` is H(u).  ``gamma_l`` / ``gamma_r`` are the
     boundary curves evaluated along the trajectory, gamma_l(u(t)) and gamma_r(u(t)).

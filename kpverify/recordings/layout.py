@@ -26,6 +26,7 @@ TRAJ_COLORS = [(31, 119, 180), (214, 39, 40), (44, 160, 44), (188, 189, 34)]
 QUANTITY_COLOR = (214, 39, 40)
 BOUND_COLOR = (60, 60, 60)
 VIOLATION_COLOR = (255, 0, 0)
+POINT_RADIUS = -6.0  # the moving phase point: 6 ui points, whatever the zoom
 
 
 def keep_indices(t: np.ndarray, max_samples: int, t_violation: float | None) -> np.ndarray | None:
@@ -66,13 +67,16 @@ def difference(a: CheckedTrace, b: CheckedTrace) -> tuple[np.ndarray, dict[str, 
 
 
 def make_blueprint(rrb, *, has_violation: bool, has_difference: bool):
-    left = [rrb.TimeSeriesView(origin="/timeseries", name="time series")]
+    """One time-series view per scale (inputs and outputs; u; the violated quantity; differences), the phase
+    plane and the summary."""
+    left = [rrb.TimeSeriesView(origin="/signals", name="inputs and outputs: r, w = H(u), e = r - w, gamma(u)"),
+            rrb.TimeSeriesView(origin="/state", name="u")]
     if has_violation:
-        left.append(rrb.TimeSeriesView(origin="/violation", name="violation"))
+        left.append(rrb.TimeSeriesView(origin="/violation", name="violated quantity against its bound"))
     if has_difference:
-        left.append(rrb.TimeSeriesView(origin="/difference", name="difference u1-u2, w1-w2"))
+        left.append(rrb.TimeSeriesView(origin="/difference", name="difference of the two solutions"))
     right = [
-        rrb.Spatial2DView(origin="/phase", name="phase plane (u, w)"),
+        rrb.Spatial2DView(origin="/phase", name="phase plane (u, w): curves, trajectory, (u(t), w(t))"),
         rrb.TextDocumentView(origin="/summary", name="summary"),
     ]
     root = rrb.Horizontal(rrb.Vertical(*left), rrb.Vertical(*right), column_shares=[3, 2])

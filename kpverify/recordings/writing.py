@@ -12,7 +12,7 @@ import numpy as np
 from ..errors import ParameterError, ParameterTypeError
 from .arrays import MAX_SAMPLES, TIMELINE, CurveArrays, RecordingError, TraceArrays, ViolationArrays
 from .checks import default_recording_id, validate_curve, validate_path, validate_trace, validate_violation
-from .layout import (BOUND_COLOR, COLORS, CURVE_COLORS, QUANTITY_COLOR, TRAJ_COLORS, VIOLATION_COLOR, difference,
+from .layout import (BOUND_COLOR, COLORS, CURVE_COLORS, POINT_RADIUS, QUANTITY_COLOR, TRAJ_COLORS, VIOLATION_COLOR, difference,
                      interp_state, keep_indices, lighter, make_blueprint, take)
 from .readback import check_readable
 
@@ -127,13 +127,16 @@ def write_recording(
                 recording=rec,
             )
 
-        # time series per trace
+        # one view per scale: inputs and outputs (r, w, e and the boundary curves along u), then u
+        single = len(vtraces) == 1
         trace_idx = []
         for k, tr in enumerate(vtraces):
             idx = keep_indices(tr.t, max_samples, tv)
             trace_idx.append(idx)
             for q, y in tr.series.items():
-                series(f"timeseries/{tr.label}/{q}", tr.t, y, idx, name=f"{q} ({tr.label})", color=lighter(COLORS[q], k))
+                view = "state" if q == "u" else "signals"
+                series(f"{view}/{tr.label}/{q}", tr.t, y, idx, name=q if single else f"{q} ({tr.label})",
+                       color=lighter(COLORS[q], k))
 
         # violated quantity against its bound
         if vviol is not None:
@@ -152,7 +155,8 @@ def write_recording(
             for q in ("u", "w"):
                 series(f"difference/{q}", dt, dser[q], idx, name=f"{q}_{a} - {q}_{b}", color=COLORS[q])
 
-        # phase plane (static); phase/uw is flipped so that w points up on screen
+        # phase plane: boundary curves and trajectories (static), the state (u(t), w(t)) on the timeline;
+        # phase/uw is flipped so that w points up on screen
         rec.log("phase/uw", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
         for k, c in enumerate(vcurves):
             rec.log(
@@ -162,11 +166,15 @@ def write_recording(
             )
         for k, (tr, idx) in enumerate(zip(vtraces, trace_idx)):
             uw = np.column_stack([take(tr.series["u"], idx), take(tr.series["w"], idx)])
-            rec.log(
-                f"phase/uw/trajectory/{tr.label}",
-                rr.LineStrips2D([uw], colors=[TRAJ_COLORS[k % len(TRAJ_COLORS)]], labels=[tr.label]),
-                static=True,
-            )
+            color = TRAJ_COLORS[k % len(TRAJ_COLORS)]
+            rec.log(f"phase/uw/trajectory/{tr.label}", rr.LineStrips2D([uw], colors=[color], labels=[tr.label]),
+                    static=True)
+            moving = f"phase/uw/point/{tr.label}"
+            rec.log(moving, rr.Points2D.from_fields(colors=[color], radii=[POINT_RADIUS], labels=[f"{tr.label}(t)"],
+                                                    show_labels=False), static=True)
+            rr.send_columns(moving, indexes=[rr.TimeColumn(TIMELINE, duration=take(tr.t, idx))],
+                            columns=rr.Points2D.columns(positions=uw).partition(lengths=np.ones(len(uw), dtype=np.int64)),
+                            recording=rec)
         rec.log(
             "phase/uw/initial",
             rr.Points2D(

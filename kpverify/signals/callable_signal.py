@@ -85,6 +85,11 @@ class CallableSignal(Signal):
             raise ParameterError("func", "a callable defined for every t >= 0", f"raised {exc!r} at t={t!r}") from exc
         if isinstance(v, (bool, np.bool_)) or not isinstance(v, (Real, np.floating, np.integer, np.ndarray)):
             raise ParameterTypeError("func", "a callable returning real numbers", f"{v!r} at t={t!r}")
+        dtype = getattr(v, "dtype", None)
+        if dtype is not None and dtype.kind == "f" and np.finfo(dtype).eps > np.finfo(float).eps:
+            # the quadrature's tolerances are float64's: coarser values would keep it refining for minutes
+            raise ParameterTypeError("func", "a callable returning float64 or Python float values (not coarser)",
+                                     f"a {dtype} value at t={t!r}")
         try:
             return float(v)
         except (TypeError, ValueError):

@@ -12,7 +12,7 @@ from .piecewise_linear import PiecewiseLinearSignal
 from .saturating_burst import SaturatingBurst
 from .sine import Sine
 from .step import Step
-from .sum import Sum
+from .sum import MAX_SUM_DEPTH, Sum
 
 
 _SCHEMA: dict[str, tuple[type, tuple[str, ...], tuple[str, ...]]] = {
@@ -25,7 +25,7 @@ _SCHEMA: dict[str, tuple[type, tuple[str, ...], tuple[str, ...]]] = {
 }
 
 
-def signal_from_dict(d) -> Signal:
+def signal_from_dict(d, _depth: int = 1) -> Signal:
     """Rebuild a signal from ``Signal.to_dict()`` output.
 
     Raises ParameterTypeError when ``d`` is not a dict or a field has the wrong type,
@@ -53,13 +53,15 @@ def signal_from_dict(d) -> Signal:
             raise ParameterError(str(f), f"only the fields {list(required + optional)} in a {kind!r} signal dict",
                                  d[f])
     if kind == "sum":
+        if _depth == 1 and _sum_depth(d) > MAX_SUM_DEPTH:  # said before descending (no RecursionError)
+            raise ParameterError("terms", f"sums nested at most {MAX_SUM_DEPTH} deep", f"deeper than {MAX_SUM_DEPTH}")
         terms = d["terms"]
         if isinstance(terms, (str, bytes, Mapping)) or not isinstance(terms, Sequence):
             raise ParameterTypeError("terms", "a list of signal dicts", terms)
         built = []
         for i, td in enumerate(terms):
             try:
-                built.append(signal_from_dict(td))
+                built.append(signal_from_dict(td, _depth + 1))
             except (ParameterError, ParameterTypeError) as exc:
                 raise renamed(exc, f"terms[{i}].{exc.parameter}") from exc
         return Sum(built)
@@ -67,3 +69,18 @@ def signal_from_dict(d) -> Signal:
     if kind == "piecewise_linear" and kwargs.get("period") is None:
         kwargs.pop("period", None)
     return cls(**kwargs)
+
+
+def _sum_depth(d) -> int:
+    """How deep sums nest in the dict ``d`` (iterative: a file nested thousands deep is measured, not recursed)."""
+    deepest, stack = 0, [(d, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if isinstance(node, Mapping) and node.get("kind") == "sum":
+            deepest = max(deepest, depth)
+            if depth > MAX_SUM_DEPTH:
+                break
+            terms = node.get("terms")
+            if isinstance(terms, Sequence) and not isinstance(terms, (str, bytes)):
+                stack.extend((t, depth + 1) for t in terms)
+    return deepest

@@ -108,8 +108,9 @@ class Sine(Signal):
         # extrema: omega t + phase = pi/2 + k pi
         k0 = math.ceil((self.omega * t0 + self.phase - 0.5 * PI) / PI) - 1
         k1 = math.floor((self.omega * t1 + self.phase - 0.5 * PI) / PI) + 1
-        if k1 - k0 > 10_000_000:
-            raise ParameterError("t1", "a window with at most 1e7 extrema", t1)
+        if k1 - k0 > 10_000_000:  # named as the user set it: omega, over the solve's window
+            raise ParameterError("omega", "at most 1e7 extrema of the sine over the horizon (omega * t_end / pi <= 1e7)",
+                                 f"omega = {self.omega:g} over [{t0:g}, {t1:g}]")
         k = np.arange(k0, k1 + 1, dtype=float)
         return ((0.5 + k) * PI - self.phase) / self.omega
 

@@ -12,6 +12,11 @@ from .arguments import check_interval
 from .base import Signal, family
 
 
+#: Deepest nesting of sums, and most signals in one sum (docs/errors.md, "Limits").
+MAX_SUM_DEPTH = 32
+MAX_SUM_TERMS = 1000
+
+
 @family
 class Sum(Signal):
     """The sum of signals.
@@ -41,6 +46,12 @@ class Sum(Signal):
         for i, s in enumerate(terms):
             if not isinstance(s, Signal):
                 raise ParameterTypeError(f"terms[{i}]", "a Signal", s)
+        self.depth = 1 + max((t.depth for t in terms if isinstance(t, Sum)), default=0)
+        if self.depth > MAX_SUM_DEPTH:
+            raise ParameterError("terms", f"sums nested at most {MAX_SUM_DEPTH} deep", f"depth {self.depth}")
+        self.leaves = sum(t.leaves if isinstance(t, Sum) else 1 for t in terms)
+        if self.leaves > MAX_SUM_TERMS:
+            raise ParameterError("terms", f"at most {MAX_SUM_TERMS} signals in a sum", self.leaves)
         self.terms: tuple[Signal, ...] = tuple(terms)
 
     @property

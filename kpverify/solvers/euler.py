@@ -16,8 +16,8 @@ from ..errors import ParameterError
 from .solution import Solution
 
 
-#: The most steps one Euler solve takes (a few minutes of the Python loop: ~1.5 s per 1e6 steps).
-MAX_STEPS = 100_000_000
+#: The most steps one Euler solve takes (~1.5 s per 1e6 steps of a play in the Python loop).
+MAX_STEPS = 10_000_000  # ~10 s for a play, a minute for a few dozen elements (docs/errors.md)
 
 
 def scalar_curve(curve):

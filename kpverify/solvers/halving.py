@@ -11,6 +11,8 @@ import dataclasses
 
 import numpy as np
 
+from ..errors import ParameterError
+from .euler import MAX_STEPS as EULER_MAX_STEPS
 from .euler import solve_euler
 from .solution import Solution
 
@@ -30,6 +32,10 @@ def euler_halving(op, r, K: float, u0: float, w0, t_end: float, *, max_steps: in
         L = max(op.lipschitz, 1e-12)
         h = max(t_end / (max_steps / 2), 1e-7)
         h = min(h, 0.5 / (K * L))
+        if t_end / (h / 2) > EULER_MAX_STEPS:  # the user chose K and t_end, not this step: say so
+            raise ParameterError("K", f"K*L*t_end <= {EULER_MAX_STEPS / 4:.3g} for the Euler methods (their stable "
+                                 f"step 0.5/(K*L) and its half take at most {EULER_MAX_STEPS:.0e} steps; L = {L:.6g}, "
+                                 f"t_end = {t_end:g})", K)
     else:
         h = dt
     coarse = solve_euler(op, r, K, u0, w0, t_end, h)

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, ParameterTypeError
 from ..validation import finite_array
 from ..work import DENSE_POINT, charge
 
@@ -73,7 +73,9 @@ class Solution:
 
     def at(self, times) -> tuple[np.ndarray, np.ndarray]:
         """(u, w) at arbitrary times in [0, t_end] (exact closed forms for the reference method)."""
-        times = finite_array("times", np.atleast_1d(np.asarray(times, dtype=float)))
+        times = np.atleast_1d(finite_array("times", times, ndim=None))
+        if times.ndim != 1:
+            raise ParameterTypeError("times", "a number or a 1-dimensional array", f"shape {times.shape}")
         if times.size and (times.min() < self.t[0] - 1e-12 or times.max() > self.t[-1] * (1 + 1e-12) + 1e-12):
             raise ParameterError("times", f"values in [{self.t[0]}, {self.t[-1]}]", f"[{times.min()}, {times.max()}]")
         charge(DENSE_POINT * times.size)

@@ -81,6 +81,8 @@ def run_sweep(grid: SweepGrid, *, executor=None, chunk: int | None = None, max_p
             if progress is not None:
                 progress(done, n)
     finally:
+        if hasattr(progress, "close"):  # a live bar is taken down however the loop ends
+            progress.close()
         if own:
             ex.close()
     wall = time.perf_counter() - t0
@@ -93,16 +95,31 @@ def run_sweep(grid: SweepGrid, *, executor=None, chunk: int | None = None, max_p
 
 
 class SweepProgress:
-    """``progress`` for :func:`run_sweep`: a line on ``stream`` at most every ``interval`` s, and at the end."""
+    """``progress`` for :func:`run_sweep`: on a terminal a live bar (``rich``); elsewhere a line on ``stream``
+    at most every ``interval`` s, and at the end.  ``close()`` removes the bar."""
 
-    def __init__(self, stream=None, interval: float = 2.0, prefix: str = "kpverify sweep: "):
+    def __init__(self, stream=None, interval: float = 2.0, prefix: str = "kpverify sweep: ", live: bool | None = None):
+        from ..live import StepBar
+
         self.stream = stream if stream is not None else sys.stderr
         self.interval = interval
         self.prefix = prefix
         self.t0 = time.perf_counter()
         self._last = -math.inf
+        self._bar = StepBar(prefix.rstrip(": ") + " points", 0, self.stream, live=live)
+        self.live = self._bar.live
+        self._started = False
 
     def __call__(self, done: int, total: int) -> None:
+        if self.live:
+            if not self._started:
+                self._bar.total = total
+                self._bar.__enter__()
+                self._started = True
+            self._bar.update(done, total=total)
+            if done >= total:
+                self.close()
+            return
         now = time.perf_counter()
         if done < total and now - self._last < self.interval:
             return
@@ -111,3 +128,6 @@ class SweepProgress:
         eta = f", about {el * (total - done) / done:.0f} s left" if 0 < done < total else ""
         self.stream.write(f"{self.prefix}[{done}/{total} points] {el:.1f} s{eta}\n")
         self.stream.flush()
+
+    def close(self) -> None:
+        self._bar.close()

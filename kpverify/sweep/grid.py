@@ -54,9 +54,10 @@ def parse_grid_spec(option: str, text) -> np.ndarray:
                 raise ParameterError(option, "start > 0 and stop > 0 for log spacing", text)
             return np.geomspace(start, stop, n) if n > 1 else np.array([start])
         return np.linspace(start, stop, n)
-    vals = [num(p) for p in s.split(",") if p.strip() != ""] if "," in s else [num(s)]
-    if not vals:
-        raise ParameterError(option, SPEC_EXPECTED, text)
+    items = s.split(",")
+    if any(not p.strip() for p in items):
+        raise ParameterError(option, f"{SPEC_EXPECTED}, with no empty item", text)
+    vals = [num(p) for p in items]
     return np.asarray(vals, float)
 
 
