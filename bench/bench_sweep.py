@@ -20,6 +20,7 @@ import time
 
 import numpy as np
 
+from kpverify.dynamics.memo import Memo
 from kpverify.executors import distributed_available, make_executor
 from kpverify.sweep import SweepGrid, parse_grid_spec, run_sweep, sweep_json, task_layout
 
@@ -38,6 +39,7 @@ def _doc(res) -> str:
 
 
 def _timed(grid, executor, max_periods):
+    Memo.clear_all()  # a cold start: no run may reuse the Poincare iterations of the one before
     c0, t0 = time.process_time(), time.perf_counter()
     res = run_sweep(grid, executor=executor, max_periods=max_periods)
     return res, time.perf_counter() - t0, time.process_time() - c0
@@ -95,6 +97,7 @@ def main(argv=None) -> int:
     ref = _doc(serial)
 
     # 2. fork pool
+    Memo.clear_all()  # before the fork: the workers must not inherit the serial run's memo
     with make_executor(args.workers, kind="processes") as ex:
         forked, t_fork, _ = _timed(grid, ex, args.max_periods)
         desc = ex.description

@@ -171,14 +171,12 @@ def test_work_cache_charges_a_hit_what_the_computation_cost():
 def test_a_claims_work_does_not_depend_on_what_ran_before_it_in_the_process():
     """The Fig. 5 claims share memoised Poincare iterations; a warm cache must not shrink a claim's work."""
     from kpverify.claims import CLAIMS
-    from kpverify.claims.numerical_section import fig3
-    from kpverify.dynamics import passages, poincare
+    from kpverify.dynamics.memo import Memo
     from kpverify.engine import PROFILES, run_claim
 
     keys = ["fig5-below-amplitude.numerical-section", "fig5-monotone-in-gain.numerical-section"]
     settings = PROFILES["quick"]
-    for cache in (poincare._ITERATIONS, passages._PASSAGES, fig3._EVALUATIONS):
-        cache.clear()
+    Memo.clear_all()
     cold = run_claim(CLAIMS[keys[0]], seed=5, **settings)
     run_claim(CLAIMS[keys[1]], seed=5, **settings)
     warm = run_claim(CLAIMS[keys[0]], seed=5, **settings)

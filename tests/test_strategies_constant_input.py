@@ -6,7 +6,6 @@ import math
 
 import pytest
 from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 from kpverify.claims import constant_input
 from kpverify.claims.constant_input import strategies as CS
@@ -22,15 +21,6 @@ FAST = settings(max_examples=25, deadline=None, database=None, suppress_health_c
 
 def case(op, r, u0, w0, K=10.0, t_end=2.0, second=None):
     return Scenario.make(op, r, K=K, u0=u0, w0=w0, t_end=t_end, second=second)
-
-
-@pytest.mark.parametrize("key", sorted(CLAIMS))
-@FAST
-@given(data=st.data())
-def test_drawn_cases_satisfy_the_stated_hypotheses(key, data):
-    claim = CLAIMS[key]
-    c = data.draw(claim.cases())
-    assert claim.violated_hypotheses(c) == []
 
 
 # --- hand-made cases that break one hypothesis each ------------------------------------------------

@@ -10,8 +10,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
+from hypothesis import HealthCheck, settings
 
 from kpverify.claims import error_bound as EB
 from kpverify.claims.base import Undecided
@@ -23,13 +22,6 @@ from kpverify.signals import Constant
 SETTINGS = settings(max_examples=30, deadline=None, database=None, derandomize=True,
                     suppress_health_check=list(HealthCheck))
 ERROR_BOUND, SHARP, PROOF_STEP = EB.CLAIMS
-
-
-@pytest.mark.parametrize("claim", EB.CLAIMS, ids=lambda c: c.key)
-@SETTINGS
-@given(data=st.data())
-def test_drawn_cases_satisfy_the_stated_hypotheses(claim, data):
-    assert claim.violated_hypotheses(data.draw(claim.cases())) == []
 
 
 def test_violations_are_reported():

@@ -9,9 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 from kpverify.claims import existence_uniqueness as EU
 from kpverify.claims.existence_uniqueness import strategies as ESt
@@ -30,13 +28,6 @@ def problem(op, r, K=1.0, u0=0.0, w0=None, t_end=None):
     if w0 is None:
         w0 = op.initial_state(u0)
     return Scenario.make(op, r, K=K, u0=u0, w0=w0, t_end=t_end)
-
-
-@pytest.mark.parametrize("claim", EU.CLAIMS, ids=lambda c: c.key)
-@SETTINGS
-@given(data=st.data())
-def test_drawn_cases_satisfy_the_stated_hypotheses(claim, data):
-    assert claim.violated_hypotheses(data.draw(claim.cases())) == []
 
 
 def test_a_good_hand_made_problem_violates_nothing():

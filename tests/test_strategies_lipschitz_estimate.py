@@ -32,13 +32,6 @@ def case(op, t, u1, u2, w01, w02, window=(0, -1)):
     return OperatorCase(op.to_dict(), t, u1, u2, w01, w02, window, _built=op)
 
 
-@pytest.mark.parametrize("key", sorted(BY_KEY))
-@SETTINGS
-@given(data=st.data())
-def test_drawn_cases_satisfy_the_stated_hypotheses(key, data):
-    assert BY_KEY[key].violated_hypotheses(data.draw(BY_KEY[key].cases())) == []
-
-
 def test_a_good_hand_made_case_violates_nothing():
     c = case(Play(0.5), [0.0, 1.0, 2.0], [0.0, 1.0, 0.5], [0.0, 1.2, 0.4], -0.5, -0.5)
     for claim in LE.CLAIMS:

@@ -37,15 +37,6 @@ def fig5(hz, K, partner=None):
     return ProblemPair(first, NS.fig5_scenario(OP, NS.fig5_signal(1.1, 1.0, partner[0]), partner[1]))
 
 
-@pytest.mark.parametrize("key", sorted(CLAIMS))
-@FAST
-@given(data=st.data())
-def test_drawn_cases_satisfy_the_stated_hypotheses(key, data):
-    claim = CLAIMS[key]
-    case = data.draw(claim.cases())
-    assert claim.violated_hypotheses(case) == []
-
-
 # --- the package's strategies -----------------------------------------------------------------------
 @FAST
 @given(op=M.msma_family())

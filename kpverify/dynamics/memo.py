@@ -45,9 +45,19 @@ def memo_key(name: str, *args) -> str:
 class Memo:
     """``Memo(name).get(compute, *args)``: ``compute(*args)`` once per distinct args, replayed with its charge."""
 
+    #: every memo made, by name (``clear_all`` empties them: a cold start, e.g. before a timed run)
+    _ALL: dict = {}
+
     def __init__(self, name: str, max_size: int = 4096):
         self.name = name
         self._cache = WorkCache(max_size=max_size)
+        Memo._ALL[name] = self
+
+    @classmethod
+    def clear_all(cls) -> None:
+        """Empty every memo of the process."""
+        for memo in cls._ALL.values():
+            memo.clear()
 
     def get(self, compute, *args):
         return self._cache.get(memo_key(self.name, *args), lambda: compute(*args))

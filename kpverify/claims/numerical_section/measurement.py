@@ -72,8 +72,7 @@ def _legacy_pair(sc: Scenario) -> ProblemPair | None:
         return None
     n = n_max_of(sc)
     t_end = n * signal_from_dict(p["signal"]).period
-    return ProblemPair(sc, Scenario(sc.operator, p["signal"], float(p["K"]), sc.initial, t_end,
-                                    note=json.dumps({"n_max": n})))
+    return ProblemPair(sc, Scenario(sc.operator, p["signal"], float(p["K"]), sc.initial, t_end))
 
 
 def n_max_of(problem: Scenario) -> int:

@@ -7,7 +7,6 @@ The pair claims draw ``ProblemPair``s (the two problems compared).
 
 from __future__ import annotations
 
-import json
 import math
 
 from hypothesis import strategies as st
@@ -144,8 +143,9 @@ def _fig5_common(draw):
 
 
 def fig5_scenario(op, r, K, n_max=FIG5_MAX_PERIODS) -> Scenario:
-    """One Fig. 5 problem from u0 = 0, H(0) = 0 over n_max periods (the period budget of its steady state)."""
-    return Scenario.make(op, r, K=K, u0=0.0, w0=None, t_end=n_max * r.period, note=json.dumps({"n_max": n_max}))
+    """One Fig. 5 problem from u0 = 0, H(0) = 0 over n_max periods (the period budget of its steady state,
+    which ``measurement.n_max_of`` reads back from the horizon)."""
+    return Scenario.make(op, r, K=K, u0=0.0, w0=None, t_end=n_max * r.period)
 
 
 @st.composite
