@@ -4,9 +4,13 @@ In one run: (1) the Fig. 5 sweep with ``method="reference"`` (r = 1.1 + sin(2 pi
 0.1, 1, 10} Hz, K in {10, 50}, 5 periods, MSMAModel() from u0 = 0): wall time against the goal (0.2 s)
 and the largest error estimate (``--tight``: against a tighter run); (2) the paper's Euler at dt = 1e-6
 s, a fixed number of steps timed and extrapolated to the sweep; (3) Euler's error at that step against
-the reference (0.5 s at 10 Hz).  A sweep more than 5x over the goal is profiled (``--no-profile``).
+the reference (0.5 s at 10 Hz); (4) the compiled Euler (issue #14) against the pure-Python loop it
+replaced (a copy kept below as "before"), per step for a play, MSMAModel() and a 30-play PI on the 10 Hz
+input: warm in this process (and checked bitwise equal), cold in fresh subprocesses (numba import and
+compile with an empty NUMBA_CACHE_DIR; then a second process loading that cache).  A sweep more than 5x
+over the goal is profiled (``--no-profile``).
 
-Run:  python bench/bench_solvers.py [--steps 200000] [--tight] [--json out.json]
+Run:  python bench/bench_solvers.py [--steps 200000] [--tight] [--no-cold] [--json out.json]
 """
 
 from __future__ import annotations
@@ -17,13 +21,20 @@ import io
 import json
 import os
 import platform
+import bisect
+import math
 import pstats
+import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
 
-from kpverify import MSMAModel
+from kpverify import MSMAModel, Play
+from kpverify.curves import PiecewiseLinear
+from kpverify.operators.generalized_play import GeneralizedPlay
+from kpverify.operators.parallel import PrandtlIshlinskii
 from kpverify.signals import Sine
 from kpverify.solvers import solve
 
@@ -32,6 +43,158 @@ HZ = (0.01, 0.1, 1.0, 10.0)
 GAINS = (10.0, 50.0)
 PERIODS = 5
 DT = 1e-6
+
+
+# --------------------------------------------------------------------------
+# "before": the pure-Python Euler loop of kpverify/solvers/euler.py as it was before the compiled kernel
+# (issue #14), kept here only as the benchmark's baseline.
+# --------------------------------------------------------------------------
+def _before_scalar_curve(curve):
+    if not isinstance(curve, PiecewiseLinear):
+        return lambda x: float(curve(x))
+    xs, ys = curve.x.tolist(), curve.y.tolist()
+    sl = curve.slopes.tolist()
+    x0, xn, y0, yn = xs[0], xs[-1], ys[0], ys[-1]
+    ls, rs = curve.left_slope, curve.right_slope
+
+    def f(x: float) -> float:
+        if x <= x0:
+            return y0 + ls * (x - x0)
+        if x >= xn:
+            return yn + rs * (x - xn)
+        i = bisect.bisect_right(xs, x) - 1
+        return ys[i] + sl[i] * (x - xs[i])
+
+    return f
+
+
+def _before_stepper(op):
+    if isinstance(op, GeneralizedPlay):
+        gl, gr = _before_scalar_curve(op.left), _before_scalar_curve(op.right)
+
+        def adv(w, u_old, u_new):
+            lo = gr(u_new)
+            hi = gl(u_new)
+            return lo if w < lo else (hi if w > hi else w)
+
+        return adv, (lambda w, u: w)
+    elems = op.elements
+    gls = [_before_scalar_curve(e.left) for e in elems]
+    grs = [_before_scalar_curve(e.right) for e in elems]
+    wts = [float(c) for c in op.weights]
+    k, c0 = float(op.linear_slope), float(op.offset)
+    m = len(elems)
+
+    def adv(ws, u_old, u_new):
+        out = list(ws)
+        for i in range(m):
+            lo = grs[i](u_new)
+            hi = gls[i](u_new)
+            v = out[i]
+            out[i] = lo if v < lo else (hi if v > hi else v)
+        return out
+
+    def outp(ws, u):
+        return c0 + k * u + sum(wt * v for wt, v in zip(wts, ws))
+
+    return adv, outp
+
+
+def euler_before(op, r, K, u0, t_end, dt):
+    """(t, u, w) of the old Python loop (default initial state; every point stored below 200000 steps)."""
+    n = int(math.ceil(min(t_end / dt, 1e300) - 1e-9))
+    every = max(1, n // 200_000)
+    adv, outp = _before_stepper(op)
+    state = op.initial_state(u0, None)
+    if not isinstance(state, float):
+        state = list(np.asarray(state, dtype=float)) if np.ndim(state) else state
+    u = float(u0)
+    w = outp(state, u)
+    ts, us, ws = [0.0], [u], [w]
+    chunk, step = 65536, 0
+    while step < n:
+        m = min(chunk, n - step)
+        tt = (step + np.arange(m)) * dt
+        rr = np.asarray(r(tt), dtype=float).tolist()
+        for i in range(m):
+            h = dt if step + i + 1 < n else t_end - (step + i) * dt
+            u_new = u + h * K * (rr[i] - w)
+            state = adv(state, u, u_new)
+            u = u_new
+            w = outp(state, u)
+            if (step + i + 1) % every == 0 or step + i + 1 == n:
+                ts.append(min((step + i + 1) * dt, t_end)); us.append(u); ws.append(w)
+        step += m
+    return np.asarray(ts), np.asarray(us), np.asarray(ws)
+
+
+def compiled_ops():
+    return {"play": Play(0.5), "msma": MSMAModel(),
+            "pi30": PrandtlIshlinskii(np.linspace(0.05, 1.5, 30), np.full(30, 1.0 / 30), 0.1)}
+
+
+_COLD = """
+import json, sys, time
+t0, c0 = time.perf_counter(), time.process_time()
+sys.path.insert(0, {bench!r})
+from bench_solvers import compiled_ops
+from kpverify.signals import Sine
+from kpverify.solvers.euler import solve_euler
+op, r = compiled_ops()[sys.argv[1]], Sine.paper_fig5(10.0)
+steps, dt = int(sys.argv[2]), float(sys.argv[3])
+t1, c1 = time.perf_counter(), time.process_time()
+solve_euler(op, r, 10.0, 0.0, None, steps * dt, dt)
+t2, c2 = time.perf_counter(), time.process_time()
+solve_euler(op, r, 10.0, 0.0, None, steps * dt, dt)
+t3, c3 = time.perf_counter(), time.process_time()
+print(json.dumps({{"import_s": t1 - t0, "first_s": t2 - t1, "first_cpu_s": c2 - c1, "second_s": t3 - t2,
+                  "numba_loaded": "numba" in sys.modules}}))
+"""
+
+
+def cold_runs(name, steps, dt):
+    """Two fresh processes sharing one empty NUMBA_CACHE_DIR: the first compiles, the second loads the cache."""
+    code = _COLD.format(bench=os.path.dirname(os.path.abspath(__file__)))
+    out = []
+    with tempfile.TemporaryDirectory(prefix="kpverify-numba-cache-") as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        for _ in range(2):
+            p = subprocess.run([sys.executable, "-c", code, name, str(steps), repr(dt)], env=env,
+                               capture_output=True, text=True, check=True)
+            out.append(json.loads(p.stdout.strip().splitlines()[-1]))
+    return out
+
+
+def compiled_vs_before(steps_compiled, steps_before, cold):
+    """Per-step cost of the compiled loop (warm; cold in subprocesses) and of the old Python loop."""
+    from kpverify.solvers.euler import solve_euler
+
+    r, rows = Sine.paper_fig5(10.0), []
+    tt = np.arange(65536) * DT
+    t0 = time.perf_counter()
+    for _ in range(20):
+        r(tt)
+    signal_ns = (time.perf_counter() - t0) / (20 * tt.size) * 1e9
+    for name, op in compiled_ops().items():
+        solve_euler(op, r, 10.0, 0.0, None, 10 * DT, DT)  # compiled (or loaded) once in this process
+        t0, c0 = time.perf_counter(), time.process_time()
+        solve_euler(op, r, 10.0, 0.0, None, steps_compiled * DT, DT)
+        warm, warm_cpu = (time.perf_counter() - t0) / steps_compiled, (time.process_time() - c0) / steps_compiled
+        t0, c0 = time.perf_counter(), time.process_time()
+        tb, ub, wb = euler_before(op, r, 10.0, 0.0, steps_before * DT, DT)
+        bef, bef_cpu = (time.perf_counter() - t0) / steps_before, (time.process_time() - c0) / steps_before
+        new = solve_euler(op, r, 10.0, 0.0, None, steps_before * DT, DT)
+        same = bool(np.array_equal(new.t, tb) and np.array_equal(new.u, ub) and np.array_equal(new.w, wb))
+        row = {"operator": name, "plays": len(getattr(op, "elements", [op])), "warm_ns_per_step": 1e9 * warm,
+               "warm_cpu_ns_per_step": 1e9 * warm_cpu, "before_ns_per_step": 1e9 * bef,
+               "before_cpu_ns_per_step": 1e9 * bef_cpu, "bitwise_equal": same, "speedup": bef / warm}
+        if cold:
+            first, cached = cold_runs(name, steps_compiled, DT)
+            row.update({"cold_first_call_s": first["first_s"], "cold_first_call_cpu_s": first["first_cpu_s"],
+                        "cold_second_call_s": first["second_s"], "cached_first_call_s": cached["first_s"],
+                        "import_s": first["import_s"], "numba_loaded_by_import": False})
+        rows.append(row)
+    return signal_ns, rows
 
 
 def sweep_cases():
@@ -114,6 +277,9 @@ def main(argv=None) -> int:
     ap.add_argument("--tight", action="store_true", help="also compare with a tighter reference run (h_min_rel=1e-13)")
     ap.add_argument("--no-profile", action="store_true", help="do not profile the sweep when it misses the goal")
     ap.add_argument("--top", type=int, default=15, help="functions shown by the profile")
+    ap.add_argument("--compiled-steps", type=int, default=2_000_000, help="steps of the compiled Euler timed per operator")
+    ap.add_argument("--before-steps", type=int, default=20_000, help="steps of the old Python loop timed per operator")
+    ap.add_argument("--no-cold", action="store_true", help="skip the cold-start subprocesses of the compiled Euler")
     ap.add_argument("--json", help="also write the numbers to this file")
     args = ap.parse_args(argv)
 
@@ -172,6 +338,26 @@ def main(argv=None) -> int:
               f"(reference error_estimate {e['ref_error_estimate']:.1e})")
     res["euler"]["error"] = errs
     print(f"Euler error at dt = {DT:g}: {max(e['max_abs_dw'] for e in errs):.3e} (max |w_E - w_ref| = max |e_E - e_ref|)")
+
+    # 4. compiled Euler against the Python loop before it (issue #14)
+    signal_ns, crow = compiled_vs_before(args.compiled_steps, args.before_steps, not args.no_cold)
+    print(f"\ncompiled Euler vs the pure-Python loop before it, Fig. 5 input at 10 Hz, K = 10, dt = {DT:g} "
+          f"({args.compiled_steps} compiled steps, {args.before_steps} Python steps; ns per step, wall):")
+    print(f"{'operator':>9s} {'plays':>5s} {'compiled':>9s} {'before':>9s} {'speedup':>8s} {'bitwise':>7s}"
+          + ("" if args.no_cold else f" {'cold 1st call [s]':>17s} {'cold cpu [s]':>12s} {'cached 1st [s]':>14s}"))
+    for row in crow:
+        line = (f"{row['operator']:>9s} {row['plays']:5d} {row['warm_ns_per_step']:9.1f} {row['before_ns_per_step']:9.0f} "
+                f"{row['speedup']:7.1f}x {str(row['bitwise_equal']):>7s}")
+        if not args.no_cold:
+            line += (f" {row['cold_first_call_s']:17.3f} {row['cold_first_call_cpu_s']:12.3f} "
+                     f"{row['cached_first_call_s']:14.3f}")
+        print(line)
+    print(f"the signal alone (Sine.paper_fig5, vectorised r(tt) in chunks of 65536): {signal_ns:.1f} ns per point, "
+          f"included in every compiled step above")
+    if not args.no_cold:
+        print("cold = a fresh process with an empty NUMBA_CACHE_DIR: numba import + compile + the run; "
+              "cached = a second fresh process loading that cache")
+    res["euler_compiled"] = {"signal_ns_per_point": signal_ns, "operators": crow}
 
     if ratio > 5 and not args.no_profile:
         prof = profile_sweep(op, args.top)

@@ -270,13 +270,14 @@ COMMANDS = {
 def _executor_options(parser, what: str) -> None:
     """--workers / --scheduler / --executor (kpverify.executors.make_executor), shared by audit and sweep."""
     parser.add_argument("--workers", type=int, default=1, metavar="N",
-                        help=f"run {what} on N local worker processes (a dask LocalCluster when dask.distributed is "
-                             "installed, else a fork pool; default 1: serial)")
+                        help=f"run {what} on N local worker processes (a fork pool; a dask LocalCluster with "
+                             "--executor dask; default 1: serial)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help=f"run {what} on the dask.distributed cluster at ADDRESS (e.g. tcp://host:8786)")
     parser.add_argument("--executor", choices=("auto", "processes", "dask", "serial"), default="auto",
-                        help="force the local executor: processes (fork pool), dask (LocalCluster) or serial "
-                             "(default auto)")
+                        help="the executor: processes (fork pool), dask (a LocalCluster of N workers, or the "
+                             "--scheduler's cluster) or serial; default auto: dask with --scheduler, else serial for "
+                             "one worker and the fork pool for more")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,10 +1,13 @@
 """The search: Hypothesis tries to break a claim; a violation is shrunk and then certified.
 
 ``run_claim`` drives one claim: it draws cases from ``claim.cases()``, pushes
-toward violations with ``hypothesis.target`` on the margin ratio, lets
-Hypothesis shrink the first significant violation to a minimal case, certifies
-that case with two independent methods (``certification.certify``), and returns
-a ``ClaimResult`` with the verdict and its evidence.
+toward violations with ``hypothesis.target`` on the margin ratio, certifies every
+significant violation when it is found (``certification.certify``: two independent
+methods), lets Hypothesis shrink the first certified one -- a shrink step is accepted
+only if its violation is certified too, so shrinking never ends on a case the second
+method cannot confirm -- and returns a ``ClaimResult`` with the verdict and its
+evidence.  Violations that no method confirms keep the search going and, if nothing
+better turns up, make the verdict inconclusive with the largest of them.
 """
 
 from __future__ import annotations
@@ -32,10 +35,13 @@ from .work import WorkMeter
 #: ~45 us of CPU on the calibration machine).  Both are counts, so a profile gives the same cases,
 #: verdicts and counterexamples on every machine, under any load and with any number of workers.
 PROFILES = {
-    "quick": {"max_examples": 30, "work_budget": 15_000},
-    "default": {"max_examples": 300, "work_budget": 300_000},
-    "thorough": {"max_examples": 3000, "work_budget": 15_000_000},
+    "quick": {"max_examples": 300, "work_budget": 2_000_000},
+    "default": {"max_examples": 1000, "work_budget": 10_000_000},
+    "thorough": {"max_examples": 10_000, "work_budget": 500_000_000},
 }
+
+#: The largest share of a claim's work budget one case may spend (``run_claim``'s ``case_cap``).
+CASE_CAP_SHARE = 0.2
 
 #: A violation must exceed this relative size to stop the search (so shrinking keeps it certifiable).
 SIGNIFICANCE = 1e-3
@@ -104,6 +110,10 @@ class _Violation(Exception):
     pass
 
 
+class _OutOfBudget(BaseException):
+    """Ends a search whose budget is spent (not an Exception: Hypothesis lets it through)."""
+
+
 def significant(ev) -> bool:
     return ev.violated and (ev.margin_ratio - 1.0) > SIGNIFICANCE
 
@@ -116,40 +126,52 @@ def _case_key(case) -> str:
 
 def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: float | None = None,
               shrink_budget: float | None = None, time_budget: float | None = None, explicit_cases=(),
-              phases=None) -> ClaimResult:
+              phases=None, case_cap: float | None = None) -> ClaimResult:
     """Search ``claim`` for a certified counterexample; see the module docstring.
 
     ``work_budget`` (solver work units, deterministic) and ``time_budget`` (seconds, depends on
     the machine: for interactive use only) stop the search early once spent.  After the first
     significant violation, shrinking may spend ``shrink_budget`` more units (default: the work
     budget); then only the failing cases already seen still fail, so Hypothesis ends with the
-    smallest of them.
+    smallest of them.  ``case_cap`` (units) ends a single runaway case as undecided
+    ("per-case work cap reached"); by default a fifth of the work budget.
     """
     stats = {"n": 0, "decided": 0, "max_ratio": -math.inf, "within": 0, "shrink": 0}
     reasons: Counter = Counter()
     failures: list = []
     failing: dict = {}  # case key -> evaluation, for the cases that violated the claim
+    certificates: dict = {}  # case key -> Certificate of a significant violation
+    uncertified: list = []  # (case, evaluation, certificate) of significant violations not certified
+
+    def certificate(case):
+        key = _case_key(case)
+        if key not in certificates:
+            certificates[key] = certify(claim, case)
+        return certificates[key]
     start = time.perf_counter()
     meter = WorkMeter()
     if shrink_budget is None:
         shrink_budget = work_budget
+    cap = case_cap if case_cap is not None else (None if work_budget is None else CASE_CAP_SHARE * work_budget)
 
     def probe(case):
         check_interrupt()  # a Ctrl-C swallowed inside a gc callback still ends the search
         if failures and shrink_budget is not None and meter.units - stats["shrink_from"] > shrink_budget:
             ev = failing.get(_case_key(case))
             if ev is None:
-                return  # not evaluated: shrinking is over budget
+                # shrinking is over budget: stop here (the last failure appended is the smallest so far;
+                # drawing on would still cost the strategies' own solves)
+                raise _OutOfBudget()
             failures.append((case, ev))
             raise _Violation(f"{claim.key}: lhs {ev.lhs!r} > rhs {ev.rhs!r}")
         if not failures and ((work_budget is not None and meter.units > work_budget)
                              or (time_budget is not None and time.perf_counter() - start > time_budget)):
-            # spent: let Hypothesis finish its remaining draws without evaluating them (raising here
-            # would be taken for a failure and replayed, i.e. a Flaky error)
+            # spent: end the search (a BaseException, so Hypothesis does not take it for a failure)
             stats["out_of_budget"] = "work" if work_budget is not None and meter.units > work_budget else "time"
-            return
+            raise _OutOfBudget()
         stats["evaluating"] = True
-        ev = measure(claim, case, REFERENCE)
+        with WorkMeter(cap=cap):
+            ev = measure(claim, case, REFERENCE)
         stats["evaluating"] = False
         searching = not failures  # after the first significant violation an evaluation is a shrink step
         stats["n" if searching else "shrink"] += 1
@@ -168,6 +190,12 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
         if ev.within_error:
             stats["within"] += 1
         if significant(ev):
+            cert = certificate(case)
+            if not cert.certified:
+                # a violation the second method cannot confirm: never a refutation, never a shrink step;
+                # the search goes on (the largest one is reported if no certified violation turns up)
+                uncertified.append((case, ev, cert))
+                return
             if not failures:
                 stats["shrink_from"] = meter.units
             if shrink_budget is not None:
@@ -192,7 +220,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
     with CoverageCounter() as cov, meter, _without_local_constants():
         try:
             test()
-        except _Violation:
+        except (_Violation, _OutOfBudget):
             pass
         except Exception as exc:  # Unsatisfiable etc.: the search could not draw valid cases
             if stats.get("evaluating") and not failures:
@@ -211,13 +239,26 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
         shrink_steps=stats["shrink"],
     )
     if failures:
-        case, ev = failures[-1]  # Hypothesis replays the shrunk example last
-        cert = certify(claim, case)
+        # Hypothesis replays the shrunk example last; every accepted step was certified, so it is -- else
+        # fall back to the largest certified violation seen
+        case, ev = failures[-1]
+        cert = certificate(case)
+        if not cert.certified:  # pragma: no cover - shrink steps are certified before they are accepted
+            certified_ones = [(c, e) for c, e in failures if certificate(c).certified]
+            if certified_ones:
+                case, ev = max(certified_ones, key=lambda ce: ce[1].violation)
+                cert = certificate(case)
         cx = counterexample_record(claim, case, ev, cert)
         if cert.certified:
             return ClaimResult(verdict="refuted", reason="certified counterexample: " + cert.detail,
                                counterexample=cx, elapsed=time.perf_counter() - start, **common)
         return ClaimResult(verdict="inconclusive", reason="violation found but not certified: " + cert.detail,
+                           counterexample=cx, elapsed=time.perf_counter() - start, **common)
+    if uncertified:
+        case, ev, cert = max(uncertified, key=lambda x: x[1].violation)
+        cx = counterexample_record(claim, case, ev, cert)
+        return ClaimResult(verdict="inconclusive",
+                           reason=f"{len(uncertified)} violations found, none certified; the largest: " + cert.detail,
                            counterexample=cx, elapsed=time.perf_counter() - start, **common)
     if stats["decided"] == 0:
         why = ", ".join(f"{k} ({v})" for k, v in reasons.most_common(3)) or "no case decided"

@@ -91,11 +91,12 @@ def _solve(case, which: int, method: str, dt: float | None = None):
 def _euler_at(op, r, K, init, t_end, dt):
     """Forward Euler with the step ``dt`` (``simulate(dt=...)``); error estimate 2 max|u_dt - u_dt/2| (and w)."""
     from .solvers import solve
-    from .solvers.euler import MAX_STEPS
+    from .solvers.euler import step_limit
 
-    if 2 * t_end / dt > MAX_STEPS:  # said before the first run: the run at dt/2 would be refused after it
-        raise ParameterError("dt", f"a step with 2*t_end/dt <= {MAX_STEPS:.0e} (simulate also runs dt/2 for its "
-                             f"error estimate; t_end = {t_end:g}, so dt >= {2 * t_end / MAX_STEPS:.6g})", dt)
+    limit, why = step_limit(op)
+    if 2 * t_end / dt > limit:  # said before the first run: the run at dt/2 would be refused after it
+        raise ParameterError("dt", f"a step with 2*t_end/dt <= {limit:.3g}{why} (simulate also runs dt/2 for its "
+                             f"error estimate; t_end = {t_end:g}, so dt >= {2 * t_end / limit:.6g})", dt)
     sol = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt)
     half = solve(op, r, K=K, u0=init.u0, w0=init.w0, t_end=t_end, method="euler", dt=dt / 2)
     grid = np.linspace(0.0, t_end, 2001)
@@ -276,10 +277,11 @@ class ReplayOutcome:
         out = [
             f"claim: {self.claim.key}",
             f"quantity: {self.claim.quantity or '?'}  bound: {self.claim.bound or '?'}",
-            f"reference: lhs {ev.lhs:.10g}  rhs {ev.rhs:.10g}  violation {ev.violation:.6g}  "
-            f"margin ratio {ev.margin_ratio:.6g}  error estimate {ev.error_estimate:.3g}",
-            f"stored:    lhs {_stored(stored, 'lhs'):.10g}  rhs {_stored(stored, 'rhs'):.10g}  "
-            f"margin ratio {_stored(stored, 'margin_ratio'):.6g}",
+            f"reference: lhs {ev.lhs:.10g} against bound {ev.rhs:.10g}  violation lhs - bound {ev.violation:.6g}  "
+            f"solver error estimate {ev.error_estimate:.3g}",
+            f"stored:    lhs {_stored(stored, 'lhs'):.10g} against bound {_stored(stored, 'rhs'):.10g}  "
+            f"violation lhs - bound {_stored(stored, 'violation'):.6g}",
+            f"certainty ratio (violation / combined error estimate of both methods): {cert.ratio:.3g}",
             f"certificate: {cert.detail}",
             "reproduces: yes (violation >= 100x the combined error estimate with both methods)"
             if self.reproduces else "reproduces: NO",

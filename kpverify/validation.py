@@ -94,3 +94,26 @@ def known_fields(prefix: str, data: dict, allowed) -> None:
     extra = [k for k in data if k not in allowed]
     if extra:
         raise ParameterError(f"{prefix}{extra[0]}", f"a known field (one of {sorted(allowed)})", "an unknown field")
+
+
+#: Largest magnitude of an operator's own parameter (widths, levels, slopes, weights; docs/errors.md
+#: "Limits"): the same bound as a curve's knots and values (kpverify.curves.piecewise_linear.MAX_MAGNITUDE).
+MAX_OPERATOR_MAGNITUDE = 1e12
+
+
+def operator_number(name: str, value, **kw) -> float:
+    """``finite_float`` with magnitude <= MAX_OPERATOR_MAGNITUDE, naming ``name``."""
+    x = finite_float(name, value, **kw)
+    if abs(x) > MAX_OPERATOR_MAGNITUDE:
+        raise ParameterError(name, f"a number of magnitude at most {MAX_OPERATOR_MAGNITUDE:g} in an operator", x)
+    return x
+
+
+def operator_array(name: str, value, **kw) -> np.ndarray:
+    """``finite_array`` with entries of magnitude <= MAX_OPERATOR_MAGNITUDE, naming ``name``."""
+    arr = finite_array(name, value, **kw)
+    if arr.size and np.max(np.abs(arr)) > MAX_OPERATOR_MAGNITUDE:
+        i = int(np.argmax(np.abs(arr.ravel())))
+        raise ParameterError(name, f"entries of magnitude at most {MAX_OPERATOR_MAGNITUDE:g} in an operator",
+                             f"{arr.ravel()[i]:g} at index {i}")
+    return arr

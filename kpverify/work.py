@@ -2,35 +2,69 @@
 
 A time budget would make the cases a search tries (and so possibly its verdict) depend on the
 machine's load; the engine budgets *work units* instead, charged by the solvers while a
-``WorkMeter`` is active: 1 unit per closed-form piece evaluation of the reference solver
-(``Solution.nfev``), 0.3 per dense-output point, 0.2 per Euler step -- the measured relative
-costs (about 45 us, 14 us and 9 us of CPU on the calibration machine).  The count is exact and
-the same on every machine and in every process.
+``WorkMeter`` is active.  A unit is about 1 us of CPU on the calibration machine (x86_64, 2026-12;
+bench/bench_solvers.py measures the costs): 0.5 per closed-form evaluation of the compiled reference
+solver (``Solution.nfev``), 20 per evaluation of its Python loop (smooth or callable kinds), 0.15
+per dense-output point of a compiled solution (6 for the Python loop's), and 0.1 per step of the
+compiled forward Euler.  The count is exact and the same on every machine and in every process.
 """
 
 from __future__ import annotations
 
 import contextvars
+import math
 
-REFERENCE_EVAL = 1.0
-DENSE_POINT = 0.3
-EULER_STEP = 0.2
+REFERENCE_EVAL = 0.5
+PYTHON_EVAL = 20.0
+DENSE_POINT = 0.15
+PYTHON_DENSE_POINT = 6.0
+EULER_STEP = 0.1
 
 _ACTIVE: contextvars.ContextVar["WorkMeter | None"] = contextvars.ContextVar("kpverify_work", default=None)
 
 
+class WorkCapExceeded(Exception):
+    """A solve would pass the per-case work cap of an active ``WorkMeter(cap=...)``.
+
+    ``kpverify.claims.base.measure`` turns it into an undecided case whose reason names the cap.
+    """
+
+    def __init__(self, detail: str):
+        super().__init__(detail)
+        self.detail = detail
+
+
 def charge(units: float) -> None:
-    """Add ``units`` to the active meter (no-op outside one)."""
+    """Add ``units`` to every active meter (no-op outside one); past a meter's cap, WorkCapExceeded."""
     meter = _ACTIVE.get()
-    if meter is not None:
+    over = None
+    while meter is not None:
         meter.units += units
+        if meter.cap is not None and meter.units > meter.cap and over is None:
+            over = meter
+        meter = meter._parent
+    if over is not None:
+        raise WorkCapExceeded(f"the per-case work cap of {over.cap:g} units was reached")
+
+
+def remaining() -> float:
+    """Units left before the tightest active cap (math.inf without one): solvers stop there."""
+    meter = _ACTIVE.get()
+    room = math.inf
+    while meter is not None:
+        if meter.cap is not None:
+            room = min(room, meter.cap - meter.units)
+        meter = meter._parent
+    return max(room, 0.0)
 
 
 class WorkMeter:
-    """Context manager counting the work units charged while it is active (nested meters both count)."""
+    """Context manager counting the work units charged while it is active (enclosing meters count
+    them too); with ``cap``, a charge past the cap raises ``WorkCapExceeded``."""
 
-    def __init__(self):
+    def __init__(self, cap: float | None = None):
         self.units = 0.0
+        self.cap = None if cap is None else float(cap)
         self._parent = None
 
     def __enter__(self):
@@ -40,8 +74,6 @@ class WorkMeter:
 
     def __exit__(self, *exc):
         _ACTIVE.reset(self._token)
-        if self._parent is not None:
-            self._parent.units += self.units
         return False
 
 

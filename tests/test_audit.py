@@ -219,7 +219,9 @@ def test_replay_reproduces(audit, tmp_path):
     path = audit["out"] / "counterexamples" / f"{REFUTED}.json"
     rc, out, err = _run_cli(["replay", str(path), "--rrd", str(tmp_path / "replay.rrd")])
     assert rc == 0, err
-    assert "reproduces: yes" in out and "margin ratio" in out and "error estimate" in out
+    assert "reproduces: yes" in out and "error estimate" in out
+    assert "against bound" in out and "violation lhs - bound" in out and "certainty ratio" in out
+    assert "margin" not in out  # the report's words (casewords): violation and certainty, not margin
     assert (tmp_path / "replay.rrd").is_file()
 
 

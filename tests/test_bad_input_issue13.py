@@ -269,7 +269,7 @@ def test_too_many_extrema_is_said_with_omega_and_the_horizon(tmp_path, capsys, s
 def test_euler_limits_are_said_with_what_the_user_chose(tmp_path, capsys):
     p = tmp_path / "s.json"
     p.write_text(json.dumps(SCENARIO))
-    one_error_line(capsys, ["simulate", p, "--method", "euler", "--dt", "1e-8"], "--dt:", "2*t_end/dt <= 1e+07",
+    one_error_line(capsys, ["simulate", p, "--method", "euler", "--dt", "1e-8"], "--dt:", "2*t_end/dt <= 1e+08",
                    "got 1e-08")
     p.write_text(json.dumps(scenario(K=1e12)))
     one_error_line(capsys, ["simulate", p, "--method", "euler"], "K:", "K*L*t_end", "got 1000000000000.0")
@@ -285,3 +285,58 @@ def test_admitted_sizes_that_took_minutes_are_refused_up_front(tmp_path, capsys)
 
     with pytest.raises(ParameterTypeError, match=r"^func: .*float64.*float32"):
         CallableSignal(lambda t: np.float32(np.sin(t)), 1.0)
+
+
+# --- leftovers of issue #13 (API limits equal to the file limits; replay's wording) ----------------------
+def test_api_curve_knot_limit_equals_the_file_limit():
+    from kpverify.curves import PiecewiseLinear
+    from kpverify.curves.piecewise_linear import MAX_KNOTS
+    from kpverify.curves.serialization import MAX_FILE_KNOTS
+
+    assert MAX_KNOTS == MAX_FILE_KNOTS
+    x = np.linspace(0.0, 1.0, 10**6)
+    with pytest.raises(ParameterError, match=r"^x: expected at most 2000 knots .*got '1000000 knots'") as exc:
+        PiecewiseLinear(x, x)
+    assert exc.value.parameter == "x"
+    with pytest.raises(ParameterError, match=r"^x: .*at most 2000 knots.*'2001 knots'"):
+        PiecewiseLinear(x[:2001].tolist(), x[:2001].tolist())
+    assert PiecewiseLinear(x[:2000], x[:2000]).x.size == 2000
+
+
+def test_api_curve_magnitude_limit_equals_the_file_limit():
+    from kpverify.curves import PiecewiseLinear
+    from kpverify.curves.piecewise_linear import MAX_MAGNITUDE
+    from kpverify.curves.serialization import MAX_CURVE_MAGNITUDE
+
+    assert MAX_MAGNITUDE == MAX_CURVE_MAGNITUDE
+    with pytest.raises(ParameterError, match=r"^x: expected entries of magnitude at most 1e\+12 .*'2e\+12 at index 1'"):
+        PiecewiseLinear([0.0, 2e12], [0.0, 1.0])
+    with pytest.raises(ParameterError, match=r"^y: .*at most 1e\+12.*'-5e\+12 at index 0'"):
+        PiecewiseLinear([0.0, 1.0], [-5e12, 0.0])
+    assert PiecewiseLinear([-1e12, 1e12], [-1e12, 1e12]).lipschitz == 1.0
+
+
+def test_branches_of_admitted_curves_are_not_held_to_the_input_limits():
+    """A play's branch has the knots of both curves and far knots beyond them: more than the user may give."""
+    from kpverify.curves import PiecewiseLinear
+    from kpverify.operators.generalized_play import GeneralizedPlay
+
+    x = np.linspace(0.0, 1.0, 1500)
+    op = GeneralizedPlay(PiecewiseLinear(x, x), PiecewiseLinear(x + 3.7e-4, x))
+    assert op.branch(0.5, 0.0, 1).x.size > 2000
+    big = GeneralizedPlay(PiecewiseLinear([-5e11, 5e11], [0.0, 1.0], "linear"),
+                          PiecewiseLinear([-4e11, 6e11], [0.0, 1.0], "linear"))
+    assert np.max(np.abs(big.branch(0.5, 0.0, 1).x)) > 1e12
+    mirrored = PiecewiseLinear([-1e12, 1e12], [0.0, 1.0]).level_set(0.5)
+    assert mirrored is not None and abs(mirrored[0]) < 1.0
+
+
+def test_replay_prints_the_reports_words(capsys):
+    """violation (lhs - bound) and certainty ratio, as in audit.md (kpverify/casewords.py), not 'margin ratio'."""
+    rc = main(["replay", str(CX_DIR / "boundedness.as-stated.json")])
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    assert "margin" not in out
+    assert "against bound" in out and "violation lhs - bound" in out
+    assert "certainty ratio (violation / combined error estimate of both methods):" in out
+    assert "reproduces: yes" in out

@@ -17,6 +17,7 @@ import pytest
 
 import kpverify
 from kpverify.cli import main
+from kpverify.engine import PROFILES
 from kpverify.operators import OPERATOR_KINDS, operator_from_dict
 from kpverify.scenario import Scenario
 from kpverify.signals import signal_from_dict
@@ -124,8 +125,9 @@ def test_the_claims_file_alone_audits_only_its_claims(user_audit):
     assert refuted["verdict"] == "refuted" and refuted["certified"]
     assert holds["verdict"] == "holds" and holds["shrink_steps"] == 0
     # cases counts the search; the evaluations spent shrinking are reported beside it
-    assert 1 <= refuted["cases"] <= 30 and refuted["shrink_steps"] > 0
-    assert holds["decided"] <= holds["cases"] <= 30
+    most = PROFILES["quick"]["max_examples"]
+    assert 1 <= refuted["cases"] <= most and refuted["shrink_steps"] > 0
+    assert holds["decided"] <= holds["cases"] <= most
 
 
 def test_the_report_replays_a_user_claim_with_its_file(user_audit):

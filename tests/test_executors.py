@@ -246,11 +246,27 @@ def test_bad_kind_and_scheduler_strings():
     assert ei.value.parameter == "scheduler"
 
 
+def test_auto_picks_the_fork_pool_locally_and_dask_only_when_asked(monkeypatch):
+    """A LocalCluster costs seconds of start-up (docs/executors.md): auto never starts one."""
+    import kpverify.executors.choose as ex_mod
+
+    started = []
+    monkeypatch.setattr(ex_mod, "distributed_available", lambda: True)
+    monkeypatch.setattr(ex_mod, "DaskExecutor", lambda workers, scheduler: started.append((workers, scheduler)) or "dask")
+    with make_executor(2) as ex:
+        assert ex.kind == "processes" and isinstance(ex, ProcessExecutor)
+        assert sorted(v for _, v in ex.imap_unordered(_add, [(1, 2), (3, 4)])) == [3, 7]
+    assert isinstance(make_executor(1), SerialExecutor) and not started
+    assert make_executor(2, kind="dask") == "dask"
+    assert make_executor(3, scheduler="tcp://127.0.0.1:8786") == "dask"
+    assert started == [(2, None), (3, "tcp://127.0.0.1:8786")]
+
+
 def test_without_distributed(monkeypatch):
     import kpverify.executors.choose as ex_mod
 
     monkeypatch.setattr(ex_mod, "distributed_available", lambda: False)
-    with make_executor(2) as ex:  # auto falls back to the fork pool
+    with make_executor(2) as ex:  # auto: the fork pool, with or without dask
         assert ex.kind == "processes"
     with pytest.raises(ParameterError) as ei:
         make_executor(2, kind="dask")

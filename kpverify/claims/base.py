@@ -118,7 +118,11 @@ class Claim:
 
 def measure(claim, case, method="reference") -> Evaluation:
     """``claim.evaluate(case, method)``, with ``Undecided`` as an undecided Evaluation (the one place)."""
+    from ..work import WorkCapExceeded
+
     try:
         return claim.evaluate(case, method=method)
     except Undecided as exc:
         return Evaluation(0.0, 0.0, decided=False, reason=exc.reason, details=exc.details)
+    except WorkCapExceeded as exc:
+        return Evaluation(0.0, 0.0, decided=False, reason="per-case work cap reached", details={"detail": exc.detail})

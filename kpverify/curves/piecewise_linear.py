@@ -12,6 +12,13 @@ from .base import Curve, CurveRange, modulus_check
 
 _TINY = float(np.finfo(float).tiny)  # the smallest normal double
 
+#: Most knots of a curve given by the user (API or file; docs/errors.md, "Limits"): a solve's cost grows
+#: with the knots it crosses (10^4 knots took ~40 s for three periods of a sine).
+MAX_KNOTS = 2000
+#: Largest |knot| or |value| of a curve given by the user: the plays' branches step 1.0 beyond the last
+#: knot and extend the knots by their span, which needs unit steps to be resolved (|x| << 2**53).
+MAX_MAGNITUDE = 1e12
+
 
 class PiecewiseLinear(Curve):
     """Continuous piecewise-linear non-decreasing curve through ``(x[i], y[i])``.
@@ -28,8 +35,32 @@ class PiecewiseLinear(Curve):
     is_piecewise_linear = True
 
     def __init__(self, x, y, extrapolation: str = "constant"):
+        for name, v in (("x", x), ("y", y)):  # refused before it is read (a list of 10^6 knots)
+            if hasattr(v, "__len__") and not isinstance(v, (str, bytes)) and len(v) > MAX_KNOTS:
+                raise ParameterError(name, f"at most {MAX_KNOTS} knots in a piecewise-linear curve", f"{len(v)} knots")
         x = finite_array("x", x, min_len=1)
         y = finite_array("y", y, min_len=1)
+        if x.size > MAX_KNOTS:
+            raise ParameterError("x", f"at most {MAX_KNOTS} knots in a piecewise-linear curve", f"{x.size} knots")
+        for name, v in (("x", x), ("y", y)):
+            if v.size and np.max(np.abs(v)) > MAX_MAGNITUDE:
+                i = int(np.argmax(np.abs(v)))
+                raise ParameterError(name, f"entries of magnitude at most {MAX_MAGNITUDE:g} in a piecewise-linear "
+                                           f"curve", f"{v[i]:g} at index {i}")
+        self._build(x, y, extrapolation)
+
+    @classmethod
+    def derived(cls, x, y, extrapolation: str = "constant") -> "PiecewiseLinear":
+        """A curve computed from admitted ones (a play's branch, a weighted sum, a mirror image).
+
+        The same checks as the constructor except the user-input limits ``MAX_KNOTS`` and
+        ``MAX_MAGNITUDE``: a branch has the knots of both curves and far knots beyond them.
+        """
+        self = cls.__new__(cls)
+        self._build(finite_array("x", x, min_len=1), finite_array("y", y, min_len=1), extrapolation)
+        return self
+
+    def _build(self, x: np.ndarray, y: np.ndarray, extrapolation: str) -> None:
         if x.shape != y.shape:
             raise ParameterError("y", f"as many values as breakpoints x ({x.size})", f"{y.size} values")
         if extrapolation not in ("constant", "linear"):
@@ -163,7 +194,7 @@ class PiecewiseLinear(Curve):
 
     def _mirror(self) -> "PiecewiseLinear":
         """x -> -f(-x), also non-decreasing (used for the upper end of a level set)."""
-        m = PiecewiseLinear(-self.x[::-1], -self.y[::-1], self.extrapolation)
+        m = PiecewiseLinear.derived(-self.x[::-1], -self.y[::-1], self.extrapolation)
         return m
 
     def to_dict(self) -> dict:

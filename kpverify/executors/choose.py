@@ -1,6 +1,6 @@
 """Choosing an executor: :func:`make_executor` (``auto``: dask on a scheduler, serial for one worker,
-else a LocalCluster when dask.distributed is installed, or the fork pool), the checks of
-``workers`` and ``scheduler``, and :func:`chunk_size` (items per task)."""
+else the fork pool -- a local dask LocalCluster only when asked for with ``kind="dask"``), the checks
+of ``workers`` and ``scheduler``, and :func:`chunk_size` (items per task)."""
 
 from __future__ import annotations
 
@@ -69,8 +69,8 @@ def make_executor(workers: int = 1, scheduler: str | None = None, kind: str = "a
             kind = "dask"
         elif workers == 1:
             kind = "serial"
-        else:
-            kind = "dask" if distributed_available() else "processes"
+        else:  # the fork pool starts in milliseconds; a LocalCluster costs seconds (docs/executors.md)
+            kind = "processes"
     if kind == "serial":
         return SerialExecutor()
     if kind == "processes":

@@ -9,7 +9,7 @@ import numpy as np
 from ..clamps import clamp, clamp_scan
 from ..curves import Curve, CurveRange, PiecewiseLinear, check_ordered
 from ..errors import ParameterError, ParameterTypeError
-from ..validation import finite_float
+from ..validation import finite_float, operator_number
 from .base import HysteresisOperator
 
 
@@ -140,13 +140,13 @@ def play_branch(left: Curve, right: Curve, w: float) -> Curve:
         knots = np.array([knots[0], knots[0] + 1.0])
         vals = np.array([vals[0], vals[0] + sr])
     if sl == 0 and sr == 0:
-        return PiecewiseLinear(knots, vals)
+        return PiecewiseLinear.derived(knots, vals)
     # linear extension with possibly different end slopes: add far knots so that the
     # first/last segment carries the right slope
     span = max(1.0, knots[-1] - knots[0])
     xs = np.concatenate([[knots[0] - span], knots, [knots[-1] + span]])
     ys = np.concatenate([[vals[0] - sl * span], vals, [vals[-1] + sr * span]])
-    return PiecewiseLinear(xs, np.maximum.accumulate(ys), extrapolation="linear")
+    return PiecewiseLinear.derived(xs, np.maximum.accumulate(ys), extrapolation="linear")
 
 
 class _ClampCurve(Curve):
@@ -200,7 +200,7 @@ class Play(GeneralizedPlay):
     """Classic play (backlash) of half-width a: gamma_l(u) = u + a, gamma_r(u) = u - a."""
 
     def __init__(self, a: float, *, strict: bool = False):
-        self.a = finite_float("a", a, positive=True)
+        self.a = operator_number("a", a, positive=True)
         super().__init__(PiecewiseLinear.linear(1.0, self.a), PiecewiseLinear.linear(1.0, -self.a), strict=strict)
 
     def to_dict(self) -> dict:
@@ -216,10 +216,10 @@ class SaturatedPlay(GeneralizedPlay):
     """
 
     def __init__(self, a: float, lower: float, upper: float, slope: float = 1.0, *, strict: bool = False):
-        self.a = finite_float("a", a, positive=True)
-        self.lower = finite_float("lower", lower)
-        self.upper = finite_float("upper", upper)
-        self.slope = finite_float("slope", slope, positive=True)
+        self.a = operator_number("a", a, positive=True)
+        self.lower = operator_number("lower", lower)
+        self.upper = operator_number("upper", upper)
+        self.slope = operator_number("slope", slope, positive=True)
         if not self.upper > self.lower:
             raise ParameterError("upper", f"a value > lower ({self.lower})", upper)
         x0, x1 = self.lower / self.slope, self.upper / self.slope

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
-from ..validation import finite_array
+from ..validation import operator_array
 from .generalized_play import SaturatedPlay
 from .parallel import ParallelPlays
 
@@ -50,9 +50,9 @@ class MSMAModel(ParallelPlays):
     """
 
     def __init__(self, widths=DEFAULT_WIDTHS, slopes=DEFAULT_SLOPES, lowers=DEFAULT_LOWERS, *, strict: bool = False):
-        widths = finite_array("widths", widths, min_len=1)
-        slopes = finite_array("slopes", slopes, min_len=1)
-        lowers = finite_array("lowers", lowers, min_len=1)
+        widths = operator_array("widths", widths, min_len=1)
+        slopes = operator_array("slopes", slopes, min_len=1)
+        lowers = operator_array("lowers", lowers, min_len=1)
         if np.any(widths <= 0):
             i = int(np.flatnonzero(widths <= 0)[0])
             raise ParameterError("widths", "widths > 0", f"widths[{i}]={float(widths[i])!r}")

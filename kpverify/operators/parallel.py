@@ -17,7 +17,7 @@ import numpy as np
 from ..clamps import clamp, clamp_scan
 from ..curves import Curve, CurveRange, PiecewiseLinear
 from ..errors import ParameterError, ParameterTypeError
-from ..validation import finite_array, finite_float
+from ..validation import finite_float, operator_array, operator_number
 from .base import HysteresisOperator, check_vector_state
 from .generalized_play import GeneralizedPlay, Play, SaturatedPlay, play_branch
 
@@ -46,7 +46,7 @@ class ParallelPlays(HysteresisOperator):
             if not isinstance(e, GeneralizedPlay):
                 raise ParameterTypeError(f"elements[{i}]", "a GeneralizedPlay (a play with boundary curves)", e)
         m = len(elements)
-        weights = finite_array("weights", weights, ndim=None)
+        weights = operator_array("weights", weights, ndim=None)
         if weights.shape != (m,):
             raise ParameterError("weights", f"{m} weights (one per element)", f"shape {weights.shape}")
         if np.any(weights < 0):
@@ -54,8 +54,8 @@ class ParallelPlays(HysteresisOperator):
             raise ParameterError("weights", "weights >= 0", f"weights[{i}]={float(weights[i])!r}")
         self.elements = list(elements)
         self.weights = weights
-        self.linear_slope = finite_float("linear_slope", linear_slope, nonnegative=True)
-        self.offset = finite_float("offset", offset)
+        self.linear_slope = operator_number("linear_slope", linear_slope, nonnegative=True)
+        self.offset = operator_number("offset", offset)
         self.strict = bool(strict)
 
     @property
@@ -208,11 +208,11 @@ def pl_with_end_slopes(knots: np.ndarray, vals: np.ndarray, left_slope: float, r
     """The PiecewiseLinear through (knots, vals) continued with the given end slopes."""
     vals = np.maximum.accumulate(np.asarray(vals, dtype=float))  # guard against rounding
     if left_slope == 0 and right_slope == 0:
-        return PiecewiseLinear(knots, vals)
+        return PiecewiseLinear.derived(knots, vals)
     span = max(1.0, float(knots[-1] - knots[0]))
     xs = np.concatenate([[knots[0] - span], knots, [knots[-1] + span]])
     ys = np.concatenate([[vals[0] - left_slope * span], vals, [vals[-1] + right_slope * span]])
-    return PiecewiseLinear(xs, np.maximum.accumulate(ys), extrapolation="linear")
+    return PiecewiseLinear.derived(xs, np.maximum.accumulate(ys), extrapolation="linear")
 
 
 class WeightedSumCurve(Curve):
@@ -297,11 +297,11 @@ class PrandtlIshlinskii(ParallelPlays):
     """
 
     def __init__(self, widths, weights, linear_slope: float = 0.0, saturations=None, *, strict: bool = False):
-        widths = finite_array("widths", widths, min_len=1)
+        widths = operator_array("widths", widths, min_len=1)
         if np.any(widths <= 0):
             i = int(np.flatnonzero(widths <= 0)[0])
             raise ParameterError("widths", "widths > 0", f"widths[{i}]={float(widths[i])!r}")
-        weights_arr = finite_array("weights", weights, ndim=None)
+        weights_arr = operator_array("weights", weights, ndim=None)
         if weights_arr.shape != widths.shape:
             raise ParameterError("weights", f"{widths.size} weights (one per width)", f"shape {weights_arr.shape}")
         self.widths = widths
@@ -362,9 +362,9 @@ class KPHysteron(GeneralizedPlay):
     """
 
     def __init__(self, s1: float, s2: float, a: float, *, strict: bool = False):
-        self.s1 = finite_float("s1", s1)
-        self.s2 = finite_float("s2", s2)
-        self.a = finite_float("a", a, positive=True)
+        self.s1 = operator_number("s1", s1)
+        self.s2 = operator_number("s2", s2)
+        self.a = operator_number("a", a, positive=True)
         if not self.s1 < self.s2:
             raise ParameterError("s2", f"a threshold > s1 ({self.s1}) (Preisach half-plane s1 < s2)", s2)
         right = PiecewiseLinear([self.s2, self.s2 + self.a], [-1.0, 1.0])
@@ -396,8 +396,8 @@ class KPOperator(ParallelPlays):
     MAX_NODES = 50
 
     def __init__(self, s_min: float, s_max: float, n: int, a: float, weights=None, *, strict: bool = False):
-        self.s_min = finite_float("s_min", s_min)
-        self.s_max = finite_float("s_max", s_max)
+        self.s_min = operator_number("s_min", s_min)
+        self.s_max = operator_number("s_max", s_max)
         if not self.s_max > self.s_min:
             raise ParameterError("s_max", f"a value > s_min ({self.s_min})", s_max)
         if isinstance(n, bool) or not isinstance(n, Integral):
@@ -407,7 +407,7 @@ class KPOperator(ParallelPlays):
         if n > self.MAX_NODES:
             raise ParameterError("n", f"at most {self.MAX_NODES} grid nodes (n (n - 1) / 2 hysterons)", n)
         self.n = int(n)
-        self.a = finite_float("a", a, positive=True)
+        self.a = operator_number("a", a, positive=True)
         nodes = np.linspace(self.s_min, self.s_max, self.n)
         iu, ju = np.triu_indices(self.n, 1)
         self.grid = np.column_stack([nodes[iu], nodes[ju]])
@@ -415,7 +415,7 @@ class KPOperator(ParallelPlays):
         if weights is None:
             w = np.full(N, 1.0 / N)
         else:
-            w = finite_array("weights", weights, ndim=None)
+            w = operator_array("weights", weights, ndim=None)
             if w.shape == (self.n, self.n):
                 w = w[iu, ju]
             elif w.shape != (N,):

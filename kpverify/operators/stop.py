@@ -7,7 +7,7 @@ import numpy as np
 from ..clamps import clamp, clamp_scan
 from ..curves import PiecewiseLinear
 from ..errors import ParameterError
-from ..validation import finite_float
+from ..validation import finite_float, operator_number
 from .base import HysteresisOperator
 from .generalized_play import scalar_state
 
@@ -28,7 +28,7 @@ class Stop(HysteresisOperator):
     is_generalized_play = False
 
     def __init__(self, a: float, *, strict: bool = False):
-        self.a = finite_float("a", a, positive=True)
+        self.a = operator_number("a", a, positive=True)
         self.strict = bool(strict)
 
     @property
@@ -63,10 +63,10 @@ class Stop(HysteresisOperator):
         s, u, a = float(state), float(u), self.a
         if direction > 0:
             v_sat = u + a - s  # where s + v - u reaches a
-            return PiecewiseLinear([v_sat - 1.0, v_sat, v_sat + 1.0], [a - 1.0, a, a], extrapolation="linear")
+            return PiecewiseLinear.derived([v_sat - 1.0, v_sat, v_sat + 1.0], [a - 1.0, a, a], extrapolation="linear")
         if direction < 0:
             v_sat = u - a - s  # where s + v - u reaches -a
-            return PiecewiseLinear([v_sat - 1.0, v_sat, v_sat + 1.0], [-a, -a, -a + 1.0], extrapolation="linear")
+            return PiecewiseLinear.derived([v_sat - 1.0, v_sat, v_sat + 1.0], [-a, -a, -a + 1.0], extrapolation="linear")
         raise ParameterError("direction", "a non-zero number (its sign picks the branch)", direction)
 
     def _apply(self, u: np.ndarray, state0):

@@ -26,7 +26,7 @@ INV_FACT = tuple(1.0 / math.factorial(k) for k in range(23))
 INV_FACT_PHI1 = INV_FACT[21:0:-1]  # 1/21!, ..., 1/1!: the Horner coefficients of phi1 (Sine)
 
 # psi(x) = (1 - e^{-x}(1 + x)) / x^2 = sum_j (-1)^j (j+1)/(j+2)! x^j
-_PSI_COEF = [(-1) ** j * (j + 1) / math.factorial(j + 2) for j in range(22)]
+_PSI_COEF = tuple((-1) ** j * (j + 1) / math.factorial(j + 2) for j in range(22))
 
 
 def psiD(lam: float, D):

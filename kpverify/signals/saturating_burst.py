@@ -39,6 +39,8 @@ class SaturatingBurst(Signal):
     """
 
     kind = "saturating_burst"
+    #: quadrature per evaluation (~0.3 ms) and branch and bound per derivative enclosure (~2.5 ms)
+    work_costs = (300.0, 2500.0)
 
     def __init__(self, a1, a2, n, h, sigma, mu, omega):
         self.a1 = finite_float("a1", a1)

@@ -55,6 +55,12 @@ class Sum(Signal):
         self.terms: tuple[Signal, ...] = tuple(terms)
 
     @property
+    def work_costs(self) -> tuple[float, float]:
+        """The terms' costs added (kpverify.work)."""
+        costs = [t.work_costs for t in self.terms]
+        return (sum(c[0] for c in costs), sum(c[1] for c in costs))
+
+    @property
     def _is_constant(self):
         return all(s._is_constant for s in self.terms)
 

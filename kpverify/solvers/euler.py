@@ -16,8 +16,16 @@ from ..errors import ParameterError
 from .solution import Solution
 
 
-#: The most steps one Euler solve takes (~1.5 s per 1e6 steps of a play in the Python loop).
-MAX_STEPS = 10_000_000  # ~10 s for a play, a minute for a few dozen elements (docs/errors.md)
+#: The most steps one compiled Euler solve takes: ~1.5 s for a play on a constant input, ~8 s on a sine (the
+#: signal's vectorised evaluation costs more than the step); docs/solvers.md, docs/errors.md ("Limits").
+MAX_STEPS = 100_000_000
+#: The most play-steps (steps x plays of a parallel connection) of one compiled solve: ~4.5 ns each, ~10 s.
+MAX_PLAY_STEPS = 2_000_000_000
+#: The same two limits for the Python loop (operators the kernel does not cover: ~1-3 us per play-step).
+MAX_PYTHON_STEPS = 10_000_000
+MAX_PYTHON_PLAY_STEPS = 100_000_000
+#: Steps per chunk: the signal is sampled chunk by chunk with the vectorised r(tt).
+CHUNK = 65536
 
 
 def scalar_curve(curve):
@@ -77,28 +85,125 @@ def _stepper(op):
     return op.advance, (lambda s, u: op.output(s, u)), (lambda s: s)
 
 
-def solve_euler(op, r, K: float, u0: float, state0, t_end: float, dt: float, *, allow_unstable: bool = False,
-                store_every: int | None = None) -> Solution:
-    """Forward Euler on the grid t_n = n dt up to t_end (the last step is shortened to land on t_end)."""
+def kernel_plan(op):
+    """The compiled kernel's arrays for ``op``, or None when the kernel does not cover it.
+
+    Covered: a GeneralizedPlay, or a ParallelPlays (PrandtlIshlinskii, MSMAModel, KPOperator, ...) of
+    them, whose boundary curves are all ``PiecewiseLinear`` (layout in ``euler_kernel``).
+    """
+    from ..operators.generalized_play import GeneralizedPlay
+
+    if isinstance(op, GeneralizedPlay):
+        plays, scalar = [op], True
+        weights, c0, k = np.ones(1), 0.0, 0.0
+    else:
+        plays = getattr(op, "elements", None)
+        if plays is None or not all(isinstance(e, GeneralizedPlay) for e in plays):
+            return None
+        scalar = False
+        weights = np.ascontiguousarray(op.weights, dtype=float)
+        c0, k = float(op.offset), float(op.linear_slope)
+    curves = [c for e in plays for c in (e.left, e.right)]
+    if not all(isinstance(c, PiecewiseLinear) for c in curves):
+        return None
+    sizes = np.array([c.x.size for c in curves], dtype=np.int64)
+    hi = np.cumsum(sizes)
+    lo = hi - sizes
+    xs = np.concatenate([c.x for c in curves]).astype(float)
+    ys = np.concatenate([c.y for c in curves]).astype(float)
+    sl = np.concatenate([np.append(c.slopes, 0.0) for c in curves]).astype(float)
+    ls = np.array([float(c.left_slope) for c in curves])
+    rs = np.array([float(c.right_slope) for c in curves])
+    return {"scalar": scalar, "weights": weights, "c0": c0, "k": k, "xs": xs, "ys": ys, "sl": sl,
+            "lo": lo, "hi": hi, "ls": ls, "rs": rs, "plays": len(plays)}
+
+
+def step_limit(op, compiled: bool | None = None) -> tuple[int, str]:
+    """(the most steps one Euler solve of ``op`` takes, what sets it): compiled or Python loop, and the plays.
+
+    ``compiled`` None: whether the kernel covers ``op``.
+    """
+    plays = len(getattr(op, "elements", None) or [op])
+    if compiled is None:
+        compiled = kernel_plan(op) is not None
+    steps, play_steps = (MAX_STEPS, MAX_PLAY_STEPS) if compiled else (MAX_PYTHON_STEPS, MAX_PYTHON_PLAY_STEPS)
+    if plays * steps <= play_steps:
+        return steps, ""
+    return play_steps // plays, f" for {plays} plays (at most {play_steps:.0e} play-steps)"
+
+
+def check_steps(op, K: float, t_end: float, dt: float, allow_unstable: bool = False,
+                compiled: bool | None = None) -> int:
+    """The number of steps n = ceil(t_end/dt), after the stability check and the step limit (``step_limit``)."""
     L = op.lipschitz
     if K * L * dt >= 2 and not allow_unstable:
         raise ParameterError("dt", f"a step with K*L*dt < 2 for stability (K*L = {K * L:.6g}, so dt < {2 / (K * L):.6g})", dt)
     n = int(math.ceil(min(t_end / dt, 1e300) - 1e-9))
-    if n > MAX_STEPS:
-        raise ParameterError("dt", f"a step with t_end/dt <= {MAX_STEPS:.0e} (t_end = {t_end:g}, so dt >= "
-                             f"{t_end / MAX_STEPS:.6g})", dt)
+    limit, why = step_limit(op, compiled)
+    if n > limit:
+        raise ParameterError("dt", f"a step with t_end/dt <= {limit:.3g}{why} (t_end = {t_end:g}, so dt >= "
+                             f"{t_end / limit:.6g})", dt)
+    return n
+
+
+def solve_euler(op, r, K: float, u0: float, state0, t_end: float, dt: float, *, allow_unstable: bool = False,
+                store_every: int | None = None, compiled: bool | None = None) -> Solution:
+    """Forward Euler on the grid t_n = n dt up to t_end (the last step is shortened to land on t_end).
+
+    ``compiled``: None runs the numba kernel where it covers ``op`` (``kernel_plan``) and the Python
+    loop elsewhere; False forces the Python loop (same numbers, ~400x slower; kept for the operators
+    the kernel does not cover and as its check).
+    """
+    plan = None if compiled is False else kernel_plan(op)
+    n = check_steps(op, K, t_end, dt, allow_unstable, plan is not None)
     every = store_every or max(1, n // 200_000)
-    adv, outp, final = _stepper(op)
     state = op.initial_state(u0, state0)
+    if plan is not None:
+        t_arr, u_arr, w_arr, fin = _run_compiled(plan, r, K, float(u0), state, t_end, dt, n, every)
+    else:
+        t_arr, u_arr, w_arr, fin = _run_python(op, r, K, float(u0), state, t_end, dt, n, every)
+    return Solution(
+        t=t_arr, u=u_arr, w=w_arr, e=np.asarray(r(t_arr)) - w_arr, method="euler", K=K,
+        error_estimate=math.nan, error_kind="none", final_state=fin, nfev=n,
+        message=f"{n} fixed steps of {dt:g}; no error estimate (method 'euler-halving' estimates one)",
+        _dense=lambda times: (np.interp(times, t_arr, u_arr), np.interp(times, t_arr, w_arr)),
+    )
+
+
+def _run_compiled(plan, r, K, u, state, t_end, dt, n, every):
+    from .euler_kernel import run_chunk
+
+    st = np.array(np.atleast_1d(np.asarray(state, dtype=float)), dtype=float)  # a fresh contiguous copy
+    if plan["scalar"]:
+        w = float(st[0])
+    else:  # the Python loop's output formula, term by term
+        w = plan["c0"] + plan["k"] * u + sum(float(wt) * float(v) for wt, v in zip(plan["weights"], st))
+    size = 1 + n // every + (1 if n % every else 0)
+    ts, us, ws = np.empty(size), np.empty(size), np.empty(size)
+    ts[0], us[0], ws[0] = 0.0, u, w
+    stored, step = 1, 0
+    while step < n:
+        m = min(CHUNK, n - step)
+        tt = (step + np.arange(m)) * dt
+        rr = np.ascontiguousarray(r(tt), dtype=float)
+        u, w, stored = run_chunk(rr, step, n, float(dt), float(t_end), float(K), float(u), float(w), st,
+                                 plan["scalar"], plan["weights"], plan["c0"], plan["k"], plan["xs"], plan["ys"],
+                                 plan["sl"], plan["lo"], plan["hi"], plan["ls"], plan["rs"], every, ts, us, ws, stored)
+        step += m
+    fin = float(st[0]) if plan["scalar"] else st
+    return ts[:stored], us[:stored], ws[:stored], fin
+
+
+def _run_python(op, r, K, u, state, t_end, dt, n, every):
+    """The Python loop (operators the kernel does not cover, and its check)."""
+    adv, outp, final = _stepper(op)
     if not isinstance(state, float):
         state = list(np.asarray(state, dtype=float)) if np.ndim(state) else state
-    u = float(u0)
     w = outp(state, u)
     ts, us, ws = [0.0], [u], [w]
-    chunk = 65536
     step = 0
     while step < n:
-        m = min(chunk, n - step)
+        m = min(CHUNK, n - step)
         tt = (step + np.arange(m)) * dt
         rr = np.asarray(r(tt), dtype=float).tolist()
         for i in range(m):
@@ -110,10 +215,4 @@ def solve_euler(op, r, K: float, u0: float, state0, t_end: float, dt: float, *, 
             if (step + i + 1) % every == 0 or step + i + 1 == n:
                 ts.append(min((step + i + 1) * dt, t_end)); us.append(u); ws.append(w)
         step += m
-    t_arr, u_arr, w_arr = np.asarray(ts), np.asarray(us), np.asarray(ws)
-    return Solution(
-        t=t_arr, u=u_arr, w=w_arr, e=np.asarray(r(t_arr)) - w_arr, method="euler", K=K,
-        error_estimate=math.nan, error_kind="none", final_state=final(state), nfev=n,
-        message=f"{n} fixed steps of {dt:g}; no error estimate (method 'euler-halving' estimates one)",
-        _dense=lambda times: (np.interp(times, t_arr, u_arr), np.interp(times, t_arr, w_arr)),
-    )
+    return np.asarray(ts), np.asarray(us), np.asarray(ws), final(state)

@@ -12,8 +12,7 @@ import dataclasses
 import numpy as np
 
 from ..errors import ParameterError
-from .euler import MAX_STEPS as EULER_MAX_STEPS
-from .euler import solve_euler
+from .euler import solve_euler, step_limit
 from .solution import Solution
 
 #: default number of steps of the h/2 run
@@ -32,9 +31,10 @@ def euler_halving(op, r, K: float, u0: float, w0, t_end: float, *, max_steps: in
         L = max(op.lipschitz, 1e-12)
         h = max(t_end / (max_steps / 2), 1e-7)
         h = min(h, 0.5 / (K * L))
-        if t_end / (h / 2) > EULER_MAX_STEPS:  # the user chose K and t_end, not this step: say so
-            raise ParameterError("K", f"K*L*t_end <= {EULER_MAX_STEPS / 4:.3g} for the Euler methods (their stable "
-                                 f"step 0.5/(K*L) and its half take at most {EULER_MAX_STEPS:.0e} steps; L = {L:.6g}, "
+        limit, why = step_limit(op)
+        if t_end / (h / 2) > limit:  # the user chose K and t_end, not this step: say so
+            raise ParameterError("K", f"K*L*t_end <= {limit / 4:.3g} for the Euler methods (their stable "
+                                 f"step 0.5/(K*L) and its half take at most {limit:.3g} steps{why}; L = {L:.6g}, "
                                  f"t_end = {t_end:g})", K)
     else:
         h = dt

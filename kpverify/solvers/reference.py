@@ -15,7 +15,10 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..errors import ParameterError
-from .solution import Event, Solution
+from ..operators.program import plays_program
+from ..signals.program import signal_program
+from ..work import DENSE_POINT, PYTHON_EVAL, REFERENCE_EVAL, WorkCapExceeded, charge, remaining
+from .solution import Event, EventList, Solution
 
 EPS = np.finfo(float).eps
 
@@ -38,6 +41,24 @@ def _derivative_bounds(r, a: float, b: float) -> tuple[float, float]:
         return float(lo), float(hi)
     L = float(r.lipschitz_on(a, b))
     return -L, L
+
+
+def _memo(obj, name: str, make):
+    """A value computed once per (immutable) operator or signal, kept in its ``__dict__``."""
+    key = "_kp_" + name
+    d = getattr(obj, "__dict__", None)
+    if d is None:  # pragma: no cover - objects without a __dict__
+        return make()
+    if key not in d:
+        d[key] = make()
+    return d[key]
+
+
+def _put(table: dict, key, value, most: int = 16) -> None:
+    """table[key] = value, dropping the oldest entry beyond ``most``."""
+    if len(table) >= most:
+        table.pop(next(iter(table)))
+    table[key] = value
 
 
 class _SmoothPiece:
@@ -141,25 +162,41 @@ class ReferenceSolver:
 
     #: bisection evaluations allowed per integration chunk before leaves are accepted with a budget
     MAX_ISOLATION_EVALS = 400
+    #: most events of one solve: 5e6 for the compiled loop (~40 s at ~8 us an event), 2e5 for the Python
+    #: loop (~40-100 s at 200-500 us an event); docs/errors.md, "Limits"
+    MAX_EVENTS = 5_000_000
+    MAX_EVENTS_PYTHON = 200_000
 
-    def __init__(self, op, r, K: float, h_min_rel: float = 1e-10, max_events: int = 5_000_000):
+    def __init__(self, op, r, K: float, h_min_rel: float = 1e-10, max_events: int | None = None,
+                 compiled: bool = True):
         self.op, self.r, self.K = op, r, K
+        self.compiled = compiled
         self.h_min_rel = h_min_rel
-        self.max_events = max_events
-        self.lipschitz = op.lipschitz
+        self.max_events = self.MAX_EVENTS if max_events is None else int(max_events)
+        self.lipschitz = _memo(op, "lipschitz", lambda: op.lipschitz)
         self.err = 0.0
         self.nfev = 0
+        self.nbounds = 0
         self.segments: list[tuple] = []  # (t_a, t_b, u_a, w_a, s)
         self.events: list[Event] = []
         self.max_flat_time = 0.0
         self._flat_since: float | None = None
+
+    def _dbounds(self, a: float, b: float) -> tuple[float, float]:
+        self.nbounds += 1
+        return _derivative_bounds(self.r, a, b)
+
+    def _python_work(self) -> float:
+        """Work units of the Python loop: the signal's declared costs (``Signal.work_costs``)."""
+        per_eval, per_bounds = getattr(self.r, "work_costs", (PYTHON_EVAL, PYTHON_EVAL))
+        return per_eval * self.nfev + per_bounds * self.nbounds
 
     # --- root isolation ------------------------------------------------
     def _excluded(self, piece, d, a, b, ga, gb, tol):
         """True when d*g >= -tol on all of [a, b] is guaranteed (see module docstring)."""
         if d * gb < -tol:
             return False
-        lo, hi = _derivative_bounds(self.r, a, b)
+        lo, hi = self._dbounds(a, b)
         # (d g)' = d r' - lambda (d g): adverse part max(-d r', 0), favourable part max(d r', 0)
         B_adv = max(-lo, 0.0) if d > 0 else max(hi, 0.0)
         B_fav = max(hi, 0.0) if d > 0 else max(-lo, 0.0)
@@ -178,7 +215,7 @@ class ReferenceSolver:
         if b - a <= h_min:
             if d * gb < -tol:
                 return self._refine_turn(piece, d, a, b, tol)
-            lo, hi = _derivative_bounds(self.r, a, b)
+            lo, hi = self._dbounds(a, b)
             B = max(abs(lo), abs(hi))
             self.err += self.K * self.lipschitz * B * (b - a) ** 2
             return None
@@ -203,6 +240,63 @@ class ReferenceSolver:
 
     # --- main loop -----------------------------------------------------
     def run(self, u0: float, state0, t_end: float) -> Solution:
+        if self.compiled:
+            sig, plays = signal_program(self.r), plays_program(self.op)
+            if sig is not None and plays is not None:
+                return self._run_compiled(sig, plays, u0, state0, t_end)
+        if self.max_events > self.MAX_EVENTS_PYTHON:
+            self.max_events = self.MAX_EVENTS_PYTHON
+        return self._run_python(u0, state0, t_end)
+
+    def _run_compiled(self, sig, plays, u0, state0, t_end: float) -> Solution:
+        """The event loop in compiled code (``event_loop.run``): same algorithm, events and budget."""
+        from . import event_loop
+
+        op, r, K = self.op, self.r, self.K
+        state = op.initial_state(u0, state0)
+        states0 = np.array(np.atleast_1d(np.asarray(state, dtype=float)), dtype=float)
+        w0 = float(op.output(state, float(u0)))
+        arrays = _memo(self.r, "windows_array", dict)
+        windows = arrays.get(t_end)
+        if windows is None:
+            windows = np.asarray(self._windows(t_end), dtype=float)
+            _put(arrays, t_end, windows)
+        room = remaining()
+        max_evals = -1 if not math.isfinite(room) else max(0, int(room / REFERENCE_EVAL))
+        program = (sig.codes, sig.offsets, sig.sizes, sig.data)
+        status, pts, segs, evs, states, budget, max_flat, nfev = event_loop.run(
+            program, windows, plays.weights, plays.slope, plays.x, plays.y, plays.off, plays.n, plays.ls,
+            plays.rs, float(K), float(self.lipschitz), float(u0), w0, states0, float(t_end), self.h_min_rel,
+            self.max_events, max_evals)
+        if status == event_loop.TOO_MANY_EVENTS:
+            raise ParameterError("t_end", f"a horizon the solver covers within {self.max_events} events", t_end)
+        if status == event_loop.WORK_CAP:
+            charge(REFERENCE_EVAL * nfev)
+            raise WorkCapExceeded(f"the reference solver reached the per-case work cap after {nfev} evaluations "
+                                  f"(t = {float(pts[-1, 0]):.6g} of t_end = {t_end:g})")
+        charge(REFERENCE_EVAL * nfev)
+        t_arr, u_arr, w_arr = pts[:, 0].copy(), pts[:, 1].copy(), pts[:, 2].copy()
+        e_arr = np.asarray(r(t_arr)) - w_arr
+        amplification = 1.0 + K * self.lipschitz * max_flat
+        err = 10.0 * amplification * budget + 1e-15 * max(1.0, float(np.max(np.abs(u_arr))))
+        u_first = float(u0)
+
+        def dense(times):
+            times = np.ascontiguousarray(times, dtype=float)
+            if segs.shape[0] == 0:
+                return np.full(times.shape, u_first), np.full(times.shape, w0)
+            u, w = event_loop.dense(program, segs, float(K), times.ravel())
+            return u.reshape(times.shape), w.reshape(times.shape)
+
+        return Solution(
+            t=t_arr, u=u_arr, w=w_arr, e=e_arr, method="reference", K=K, error_estimate=err, error_kind="budget",
+            final_state=float(states[0]) if plays.scalar else states, events=EventList(evs), nfev=int(nfev),
+            _dense=dense, dense_cost=DENSE_POINT,
+        )
+
+    def _run_python(self, u0: float, state0, t_end: float) -> Solution:
+        """The event loop in Python: operators or signals without a compiled form (smooth or callable
+        curves, the stop, SaturatingBurst, CallableSignal); also the tests' independent check."""
         op, r, K = self.op, self.r, self.K
         state = op.initial_state(u0, state0)
         t, u = 0.0, float(u0)
@@ -214,6 +308,7 @@ class ReferenceSolver:
         phase = None  # (d, state at phase start, u at phase start, branch)
         h = t_end / 64.0
         n_events = 0
+        room = remaining()
         while t < t_end:
             while windows[wi + 1] <= t:
                 wi += 1
@@ -252,7 +347,7 @@ class ReferenceSolver:
                 # degenerate point (e ~ 0 and r' ~ 0): rest for h_min, budget the error
                 t_new = min(t + h_min, t_win)
                 u_new = u
-                lo, hi = _derivative_bounds(r, t, t_new)
+                lo, hi = self._dbounds(t, t_new)
                 G = tol + max(abs(lo), abs(hi)) * (t_new - t)
                 self.err += K * G * (t_new - t) * (1.0 + self.lipschitz)
                 event = "rest"
@@ -277,6 +372,11 @@ class ReferenceSolver:
             n_events += 1
             if n_events > self.max_events:
                 raise ParameterError("t_end", f"a horizon the solver covers within {self.max_events} events", t_end)
+            if self._python_work() > room:
+                charge(self._python_work())
+                raise WorkCapExceeded(f"the reference solver reached the per-case work cap after {self.nfev} "
+                                      f"evaluations (t = {t:.6g} of t_end = {t_end:g})")
+        charge(self._python_work())
         if phase is not None:
             state = op.advance(phase[1], phase[2], u)
         t_arr, u_arr, w_arr = np.asarray(ts), np.asarray(us), np.asarray(ws)
@@ -320,7 +420,7 @@ class ReferenceSolver:
             return 1
         if g < -tol:
             return -1
-        lo, hi = _derivative_bounds(self.r, t, t_win)
+        lo, hi = self._dbounds(t, t_win)
         if lo == 0.0 and hi == 0.0:
             return 0
         dr = float(self.r.derivative(t))
@@ -339,6 +439,15 @@ class ReferenceSolver:
         return 0
 
     def _windows(self, t_end: float) -> list[float]:
+        """[0, breakpoints and monotonicity breaks of r in (0, t_end), t_end, inf] (memoised on r)."""
+        table = _memo(self.r, "windows", dict)
+        hit = table.get(t_end)
+        if hit is None:
+            hit = self._windows_of(t_end)
+            _put(table, t_end, hit)
+        return hit
+
+    def _windows_of(self, t_end: float) -> list[float]:
         bps = np.asarray(self.r.breakpoints(0.0, t_end), dtype=float)
         ext = getattr(self.r, "monotonicity_breaks", None)
         extra = np.asarray(ext(0.0, t_end), dtype=float) if ext is not None else np.empty(0)

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import finite_array
-from ..work import DENSE_POINT, charge
+from ..work import PYTHON_DENSE_POINT, charge
 
 
 @dataclass(frozen=True)
@@ -25,6 +26,28 @@ class Event:
     kind: str
     u: float
     w: float
+
+
+class EventList(Sequence):
+    """The events of a compiled solve, an (n, 4) array t/kind/u/w, as a sequence of ``Event``."""
+
+    KINDS = ("turn", "piece", "signal", "rest")  # the codes of kpverify.solvers.event_loop
+
+    def __init__(self, table: np.ndarray):
+        self.table = table
+
+    def __len__(self) -> int:
+        return self.table.shape[0]
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return [self[j] for j in range(*i.indices(len(self)))]
+        t, k, u, w = self.table[i].tolist()
+        return Event(t, self.KINDS[int(k)], u, w)
+
+    @property
+    def times(self) -> np.ndarray:
+        return self.table[:, 0]
 
 
 #: how an error estimate was obtained (``Solution.error_kind``)
@@ -56,6 +79,8 @@ class Solution:
     status: int = 0
     message: str = "The solver reached t_end."
     _dense: object = None
+    #: work units ``at`` charges per point (kpverify.work: compiled closed forms are cheap)
+    dense_cost: float = PYTHON_DENSE_POINT
 
     def __post_init__(self):
         if self.error_kind not in ERROR_KINDS:
@@ -78,7 +103,7 @@ class Solution:
             raise ParameterTypeError("times", "a number or a 1-dimensional array", f"shape {times.shape}")
         if times.size and (times.min() < self.t[0] - 1e-12 or times.max() > self.t[-1] * (1 + 1e-12) + 1e-12):
             raise ParameterError("times", f"values in [{self.t[0]}, {self.t[-1]}]", f"[{times.min()}, {times.max()}]")
-        charge(DENSE_POINT * times.size)
+        charge(self.dense_cost * times.size)
         return self._dense(np.clip(times, self.t[0], self.t[-1]))
 
     def error_at(self, r, times) -> np.ndarray:

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import finite_float
-from ..work import EULER_STEP, REFERENCE_EVAL, charge
+from ..work import EULER_STEP, charge
 from .euler import solve_euler
 from .halving import MAX_STEPS, euler_halving
 from .reference import ReferenceSolver
@@ -38,8 +38,7 @@ class Reference(_Method):
     def run(self, op, r, K, u0, w0, t_end, error_estimate="budget"):
         if error_estimate not in ("budget", "sensitivity"):
             raise ParameterError("error_estimate", "'budget' or 'sensitivity'", error_estimate)
-        sol = ReferenceSolver(op, r, K).run(u0, w0, t_end)
-        charge(REFERENCE_EVAL * sol.nfev)
+        sol = ReferenceSolver(op, r, K).run(u0, w0, t_end)  # it charges its own work
         if error_estimate == "budget":
             return sol
         factor = amplification(op, r, K, u0, w0, t_end, sol)
@@ -116,7 +115,6 @@ def amplification(op, r, K, u0, w0, t_end, sol) -> float:
     state = op.initial_state(u0, w0)
     w_pert = None if w0 is None else np.asarray(state, dtype=float) + delta * 0.5
     pert = ReferenceSolver(op, r, K).run(u0 + delta, w_pert if w_pert is None or w_pert.ndim else float(w_pert), t_end)
-    charge(REFERENCE_EVAL * pert.nfev)
     grid = np.union1d(sol.t, np.linspace(0.0, t_end, 501))
     u1, w1 = sol.at(grid)
     u2, w2 = pert.at(grid)
