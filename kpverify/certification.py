@@ -10,7 +10,7 @@ the combined error estimate.  Everything certification uses is an argument: no h
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 from .claims.base import measure
 from .dynamics import CERTIFIED_REFERENCE, INDEPENDENT
@@ -30,6 +30,9 @@ class Certificate:
     ratio: float
     methods: tuple[str, str]
     detail: str = ""
+    #: what the certification rests on: "float agreement" (both methods' violations >= RATIO x their
+    #: errors) or "proof" (the ball-arithmetic checker kpverify.proofs proved the violation)
+    basis: str = "float agreement"
 
     def to_dict(self) -> dict:
         from .jsonvalues import encode
@@ -58,3 +61,34 @@ def certify(claim, case, *, methods=METHODS, ratio: float = RATIO) -> Certificat
         detail += f"; independent method undecided: {ind.reason}"
     return Certificate(ok, ref.violation, ind.violation, ref.error_estimate, ind.error_estimate, r,
                        (str(first), str(second)), detail)
+
+
+def attempt_proof(record: dict) -> dict:
+    """``kpverify.proofs`` on a counterexample record: its ``ProofResult.to_dict()``, never an exception.
+
+    A case the checker cannot read (a claim of a user's file, a kind it has no enclosure for) is
+    "unsupported" with the reason; the checker's own failures are "not-proved" with the reason.
+    """
+    from .errors import KpverifyError
+    from .jsonvalues import encode
+
+    try:
+        from .proofs import prove_counterexample
+
+        return prove_counterexample(encode(record)).to_dict()
+    except KpverifyError as exc:
+        return {"status": "unsupported", "violation_enclosure": None, "precision_bits": None, "seconds": 0.0,
+                "reason": f"the checker cannot read this case: {exc}"}
+    except Exception as exc:  # noqa: BLE001 - a checker bug must not end the audit; it is reported
+        return {"status": "not-proved", "violation_enclosure": None, "precision_bits": None, "seconds": 0.0,
+                "reason": f"the checker failed: {type(exc).__name__}: {exc}"}
+
+
+def with_proof(cert: Certificate, proof: dict | None) -> Certificate:
+    """The certificate, certified by ``proof`` when it proved the violation (the float agreement stays the
+    fallback, and is named as such when the proof is missing)."""
+    if not proof or proof.get("status") != "proved":
+        return cert
+    lo, hi = proof.get("violation_enclosure") or (None, None)
+    detail = f"proved by ball arithmetic (violation in [{lo!r}, {hi!r}]); " + cert.detail
+    return replace(cert, certified=True, basis="proof", detail=detail)

@@ -22,7 +22,7 @@ from hypothesis import HealthCheck, Phase, example, given, settings, target
 from hypothesis import seed as hypothesis_seed
 
 from .cases import case_to_dict
-from .certification import certify
+from .certification import attempt_proof, certify, with_proof
 from .claims.base import measure
 from .coverage import CoverageCounter
 from .dynamics import REFERENCE
@@ -32,11 +32,11 @@ from .work import WorkMeter
 
 #: Search size per claim for each audit profile (``kpverify audit --profile``): at most
 #: ``max_examples`` cases and about ``work_budget`` solver work units (``kpverify.work``; a unit is
-#: ~45 us of CPU on the calibration machine).  Both are counts, so a profile gives the same cases,
+#: ~1 us of CPU on the calibration machine).  Both are counts, so a profile gives the same cases,
 #: verdicts and counterexamples on every machine, under any load and with any number of workers.
 PROFILES = {
     "quick": {"max_examples": 300, "work_budget": 2_000_000},
-    "default": {"max_examples": 1000, "work_budget": 10_000_000},
+    "default": {"max_examples": 1000, "work_budget": 5_000_000},
     "thorough": {"max_examples": 10_000, "work_budget": 500_000_000},
 }
 
@@ -64,6 +64,7 @@ class ClaimResult:
     elapsed: float = 0.0
     work_units: float = 0.0
     shrink_steps: int = 0  # evaluations Hypothesis spent shrinking the first violation
+    proof: dict | None = None  # kpverify.proofs on the counterexample (ProofResult.to_dict())
 
     def summary_row(self) -> dict:
         return {
@@ -126,7 +127,7 @@ def _case_key(case) -> str:
 
 def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: float | None = None,
               shrink_budget: float | None = None, time_budget: float | None = None, explicit_cases=(),
-              phases=None, case_cap: float | None = None) -> ClaimResult:
+              phases=None, case_cap: float | None = None, prove: bool = True) -> ClaimResult:
     """Search ``claim`` for a certified counterexample; see the module docstring.
 
     ``work_budget`` (solver work units, deterministic) and ``time_budget`` (seconds, depends on
@@ -134,19 +135,27 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
     significant violation, shrinking may spend ``shrink_budget`` more units (default: the work
     budget); then only the failing cases already seen still fail, so Hypothesis ends with the
     smallest of them.  ``case_cap`` (units) ends a single runaway case as undecided
-    ("per-case work cap reached"); by default a fifth of the work budget.
+    ("per-case work cap reached"); by default a fifth of the work budget.  ``prove``: run the
+    ball-arithmetic checker (kpverify.proofs) on the counterexample, and on violations the float
+    agreement cannot certify.
     """
     stats = {"n": 0, "decided": 0, "max_ratio": -math.inf, "within": 0, "shrink": 0}
     reasons: Counter = Counter()
     failures: list = []
     failing: dict = {}  # case key -> evaluation, for the cases that violated the claim
     certificates: dict = {}  # case key -> Certificate of a significant violation
+    proofs: dict = {}  # case key -> proof attempt (kpverify.proofs) of a case the float agreement did not certify
     uncertified: list = []  # (case, evaluation, certificate) of significant violations not certified
 
-    def certificate(case):
+    def certificate(case, ev=None):
         key = _case_key(case)
         if key not in certificates:
-            certificates[key] = certify(claim, case)
+            cert = certify(claim, case)
+            if not cert.certified and ev is not None and prove:
+                # the float agreement fails (a stiff case: Euler's estimate too large): the proof may still hold
+                proofs[key] = attempt_proof(counterexample_record(claim, case, ev, cert))
+                cert = with_proof(cert, proofs[key])
+            certificates[key] = cert
         return certificates[key]
     start = time.perf_counter()
     meter = WorkMeter()
@@ -190,7 +199,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
         if ev.within_error:
             stats["within"] += 1
         if significant(ev):
-            cert = certificate(case)
+            cert = certificate(case, ev)
             if not cert.certified:
                 # a violation the second method cannot confirm: never a refutation, never a shrink step;
                 # the search goes on (the largest one is reported if no certified violation turns up)
@@ -248,7 +257,12 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
             if certified_ones:
                 case, ev = max(certified_ones, key=lambda ce: ce[1].violation)
                 cert = certificate(case)
+        proof = proofs.get(_case_key(case))
+        if proof is None and prove:
+            proof = attempt_proof(counterexample_record(claim, case, ev, cert))
+            cert = with_proof(cert, proof)
         cx = counterexample_record(claim, case, ev, cert)
+        common["proof"] = proof
         if cert.certified:
             return ClaimResult(verdict="refuted", reason="certified counterexample: " + cert.detail,
                                counterexample=cx, elapsed=time.perf_counter() - start, **common)
@@ -257,6 +271,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
     if uncertified:
         case, ev, cert = max(uncertified, key=lambda x: x[1].violation)
         cx = counterexample_record(claim, case, ev, cert)
+        common["proof"] = proofs.get(_case_key(case))
         return ClaimResult(verdict="inconclusive",
                            reason=f"{len(uncertified)} violations found, none certified; the largest: " + cert.detail,
                            counterexample=cx, elapsed=time.perf_counter() - start, **common)

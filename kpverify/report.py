@@ -35,8 +35,21 @@ COLUMNS = [
     ("bound", "the bound the claim asserts for that quantity"),
     ("violation", "lhs - bound: above 0 the claim's conclusion fails for that case"),
     ("certainty", "the certainty ratio: the smaller violation of two independent methods divided by the sum of "
-                  "their error estimates; a refutation needs at least 100"),
+                  "their error estimates; a refutation needs at least 100 -- unless it is proved"),
+    ("proof", "*proved*: the ball-arithmetic checker (`kpverify prove`, docs/proofs.md) enclosed the exact "
+              "solution event by event with rigorous Arb balls and proved the violation strictly above 0 -- a "
+              "mathematical fact, independent of the float solvers; *not proved*: it could not (the claim page "
+              "says which step failed); *unsupported*: the case uses a kind the checker has no enclosure for; "
+              "a refutation that is not proved rests on the float agreement alone"),
 ]
+
+PROOF_WORDS = {"proved": "proved", "not-proved": "not proved", "unsupported": "unsupported"}
+
+
+def proof_cell(result) -> str:
+    """The proof column of a claim: the checker's status on its counterexample, — without one."""
+    proof = getattr(result, "proof", None)
+    return PROOF_WORDS.get((proof or {}).get("status"), "—")
 
 
 def plural(n: int, word: str, many: str | None = None) -> str:
@@ -83,13 +96,13 @@ def _verdict_cell(entry: ReportEntry) -> str:
 
 def summary_table(entries, records=None) -> list[str]:
     records = records or {}
-    lines = ["| claim | variant | verdict | cases | lhs | bound | violation | certainty |",
-             "|---|---|---|---:|---:|---:|---:|---:|"]
+    lines = ["| claim | variant | verdict | cases | lhs | bound | violation | certainty | proof |",
+             "|---|---|---|---:|---:|---:|---:|---:|---|"]
     for e in entries:
         r = e.result
         cells = _figures(_record(e, records))
         lines.append(f"| [{r.id}]({page_path(r.key)}) | {r.variant} | {_verdict_cell(e)} | {r.cases} | "
-                     + " | ".join(cells) + " |")
+                     + " | ".join(cells) + f" | {proof_cell(r)} |")
     return lines
 
 
@@ -170,6 +183,14 @@ def claim_page(entry: ReportEntry, *, record: dict | None = None, label: str = "
         lines += evaluation_lines(cx)
         if (cx.get("certificate") or {}).get("detail"):
             lines.append(f"- certificate: {cx['certificate']['detail']}")
+        proof = getattr(r, "proof", None)
+        if proof:
+            enc = proof.get("violation_enclosure")
+            lines.append(f"- proof (`kpverify prove`, docs/proofs.md): **{PROOF_WORDS.get(proof.get('status'), proof.get('status'))}**"
+                         + (f", violation in [{num(enc[0], 6)}, {num(enc[1], 6)}]" if enc else "")
+                         + (f", {proof.get('precision_bits')} bits" if proof.get("precision_bits") else "")
+                         + (f", {proof.get('seconds'):.2f} s" if isinstance(proof.get("seconds"), (int, float)) else "")
+                         + (f"; {proof['reason']}" if proof.get("reason") else ""))
         lines.append("")
         for note in entry.notes:
             lines += [f"*{note}*", ""]

@@ -34,8 +34,15 @@ VERDICTS = ("holds", "refuted", "inconclusive", "unfinished")
 def strip_timing(doc: dict) -> dict:
     """``audit.json`` without timings and run settings (what a determinism check compares)."""
     out = {k: v for k, v in doc.items() if k not in NON_RESULT_KEYS}
-    out["claims"] = [{k: v for k, v in c.items() if k not in NON_RESULT_KEYS} for c in doc.get("claims", [])]
+    out["claims"] = [{k: _untimed(k, v) for k, v in c.items() if k not in NON_RESULT_KEYS} for c in doc.get("claims", [])]
     return out
+
+
+def _untimed(key: str, value):
+    """A claim entry's value without its timing (the proof's ``seconds``)."""
+    if key == "proof" and isinstance(value, dict):
+        return {k: v for k, v in value.items() if k != "seconds"}
+    return value
 
 
 @dataclass
@@ -74,6 +81,7 @@ def claim_entry(run: ClaimRun, claim, *, seed: int, files: dict, notes: list) ->
         "coverage": dict(sorted(result.coverage.items())),
         "counterexample": files.get("json"),
         "certified": bool(cx["certificate"]["certified"]) if cx and cx.get("certificate") else None,
+        "proof": encode(result.proof) if getattr(result, "proof", None) else None,
         "files": files,
         "evaluation": ev,
         "notes": notes,
@@ -222,7 +230,7 @@ def _finished_from_entry(out: Path, e: dict) -> Finished | None:
         coverage=dict(e["coverage"]), undecided_reasons=dict(e["undecided_reasons"]),
         within_error=int(e["within_error"]), counterexample=record,
         elapsed=float(timing.get("elapsed_seconds") or 0.0), work_units=float(e.get("work_units") or 0.0),
-        shrink_steps=int(e.get("shrink_steps") or 0),
+        shrink_steps=int(e.get("shrink_steps") or 0), proof=e.get("proof") or None,
     )
     cpu = timing.get("cpu_seconds")
     run = ClaimRun(result, e.get("error"), math.nan if cpu is None else float(cpu), dict(e.get("warnings") or {}))

@@ -183,6 +183,22 @@ def brentq(sig, P, mode, d, x_end, xa, xb, xtol, rtol, maxiter, cnt):
 
 
 @njit(cache=True)
+def _refine_turn(sig, P, d, a, b, cnt):
+    """(the turn in (a, b], the point just before it): Brent's root, reported on the side where d g <= 0,
+    and the point where d g >= 0 that the first-turn proof checks up to (reference.py)."""
+    fa = d * piece_g(sig, P, a, piece_u(sig, P, a, cnt))
+    if fa <= 0:
+        return a, a
+    xtol = 4 * EPS * max(1.0, abs(b))
+    t = brentq(sig, P, 1, d, 0.0, a, b, xtol, 4 * EPS, 200, cnt)
+    if d * piece_g(sig, P, t, piece_u(sig, P, t, cnt)) > 0:
+        t2 = min(b, t + 2 * (xtol + 4 * EPS * abs(t)))
+        if d * piece_g(sig, P, t2, piece_u(sig, P, t2, cnt)) <= 0:
+            return t2, t
+    return t, t
+
+
+@njit(cache=True)
 def _first_turn(sig, P, d, a, b, ga, gb, tol, h_min, K, lip, cnt, acc):
     """The first time in (a, b] where d g < -tol, or nan (bisection, left half first).
 
@@ -202,12 +218,14 @@ def _first_turn(sig, P, d, a, b, ga, gb, tol, h_min, K, lip, cnt, acc):
         hm = h_min
         if cnt[1] > MAX_ISOLATION_EVALS:
             hm = max(hm, b - a)
+        if d * gb < -tol and b - a > hm and top < 254:
+            # a sign change inside: Brent's root t*, proved first when [a, t*] is excluded; else bisect
+            ts, tb = _refine_turn(sig, P, d, a, b, cnt)
+            if ts <= a or _excluded(sig, P, d, a, tb, ga, piece_g(sig, P, tb, piece_u(sig, P, tb, cnt)), tol):
+                return ts
         if b - a <= hm or top >= 254:
             if d * gb < -tol:
-                fa = d * piece_g(sig, P, a, piece_u(sig, P, a, cnt))
-                if fa <= 0:
-                    return a
-                return brentq(sig, P, 1, d, 0.0, a, b, 4 * EPS * max(1.0, abs(b)), 4 * EPS, 200, cnt)
+                return _refine_turn(sig, P, d, a, b, cnt)[0]
             lo, hi = r_dbounds(codes, offs, sizes, data, a, b)
             B = max(abs(lo), abs(hi))
             acc[0] += K * lip * B * (b - a) ** 2

@@ -212,6 +212,12 @@ class ReferenceSolver:
             # the bounds cannot separate g from 0 here (g stays tiny against B/lambda): accept the
             # interval as a leaf and budget a possibly missed dip over its whole length
             h_min = max(h_min, b - a)
+        if d * gb < -tol and b - a > h_min:
+            # a sign change inside: take Brent's root t* and prove it is the first (no dip on [a, t*]);
+            # only when that fails, bisect (docs/solvers.md)
+            t_star, t_before = self._refine_turn(piece, d, a, b, tol, both=True)
+            if t_star <= a or self._excluded(piece, d, a, t_before, ga, piece.g(t_before), tol):
+                return t_star
         if b - a <= h_min:
             if d * gb < -tol:
                 return self._refine_turn(piece, d, a, b, tol)
@@ -231,12 +237,22 @@ class ReferenceSolver:
         f = lambda tt: piece.u(tt) - x_end  # noqa: E731
         return brentq(f, a, b, xtol=4 * EPS * max(1.0, b), rtol=4 * EPS)
 
-    def _refine_turn(self, piece, d, a, b, tol):
+    def _refine_turn(self, piece, d, a, b, tol, both=False):
+        """The turn in (a, b]: Brent's root, reported on the side where d g <= 0; with ``both``, also the
+        point just before it (d g >= 0 there) that the first-turn proof checks up to."""
         f = lambda t: d * piece.g(t)  # noqa: E731
         fa = f(a)
         if fa <= 0:
-            return a
-        return brentq(f, a, b, xtol=4 * EPS * max(1.0, abs(b)), rtol=4 * EPS, maxiter=200)
+            return (a, a) if both else a
+        xtol = 4 * EPS * max(1.0, abs(b))
+        t = t_before = brentq(f, a, b, xtol=xtol, rtol=4 * EPS, maxiter=200)
+        if f(t) > 0:
+            # Brent may stop on the side where e has not changed sign yet; the turn is reported on the side
+            # where it has (the other end of its last bracket), else the next phase turns again at once
+            t2 = min(b, t + 2 * (xtol + 4 * EPS * abs(t)))
+            if f(t2) <= 0:
+                t = t2
+        return (t, t_before) if both else t
 
     # --- main loop -----------------------------------------------------
     def run(self, u0: float, state0, t_end: float) -> Solution:
