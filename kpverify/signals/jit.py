@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from ..jitcache import njit
 
 from .doubledouble import reduced_phase_scalar
 from .intervals import sin_range_scalar

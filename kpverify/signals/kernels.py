@@ -19,7 +19,8 @@ def phi1D(lam: float, D):
     if lam == 0.0:
         return D.copy()
     with np.errstate(over="ignore", invalid="ignore"):
-        return -np.expm1(-lam * D) / lam
+        x = lam * D
+        return np.where(x < 1e-8, D * (1.0 - 0.5 * x + x * x / 6.0), -np.expm1(-x) / lam)
 
 
 INV_FACT = tuple(1.0 / math.factorial(k) for k in range(23))
@@ -54,10 +55,13 @@ def psiD(lam: float, D):
 
 
 def phi1(lam: float, D: float) -> float:
-    """``phi1D`` for one float D."""
+    """``phi1D`` for one float D (the series below lam D = 1e-8: exact also for a subnormal lam)."""
     if lam == 0.0:
         return D
-    return -math.expm1(-lam * D) / lam
+    x = lam * D
+    if x < 1e-8:
+        return D * (1.0 - 0.5 * x + x * x / 6.0)
+    return -math.expm1(-x) / lam
 
 
 _PSI_REV = tuple(reversed(_PSI_COEF[:-1]))

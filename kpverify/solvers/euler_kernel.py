@@ -15,7 +15,7 @@ unused) and end slopes ``ls[j]``, ``rs[j]`` (0 for constant extrapolation, as th
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from ..jitcache import njit
 
 
 @njit(cache=True)

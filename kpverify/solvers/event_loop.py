@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from ..jitcache import njit
 
 from ..signals.jit import r_dbounds, r_deriv, r_eval, r_exp_integral
 from . import reference
@@ -441,6 +441,14 @@ def run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, 
         elif event == PIECE:
             kind = PIECE
             _pass_kinks(d, d * u, x, y, off, n, ls, rs, eng, kink, slope)
+            if t >= t_win and t < t_end:  # the knot is crossed exactly at a breakpoint of r: it is one too
+                if nev == evs.shape[0]:
+                    evs = _grow(evs)
+                evs[nev, 0], evs[nev, 1], evs[nev, 2], evs[nev, 3] = t, PIECE, u, w
+                nev += 1
+                kind = SIGNAL
+                states = advance_states(state_s, u, x, y, off, n, ls, rs)
+                active = False
         elif t < t_end:
             kind = SIGNAL
             states = advance_states(state_s, u, x, y, off, n, ls, rs)  # a jump of r may reverse the motion

@@ -380,6 +380,10 @@ class ReferenceSolver:
                 self.events.append(Event(t, event, u, w))
             elif event == "piece":
                 self.events.append(Event(t, "piece", u, w))
+                if t >= t_win and t < t_end:  # the knot is crossed exactly at a breakpoint of r: it is one too
+                    self.events.append(Event(t, "signal", u, w))
+                    state = op.advance(state_s, u_s, u)
+                    phase = None
             elif t < t_end:
                 self.events.append(Event(t, "signal", u, w))
                 # a jump of r may reverse the motion: restart the phase from the exact state
