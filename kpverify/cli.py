@@ -1,11 +1,11 @@
-"""Command line: ``kpverify audit | claims | replay | simulate | figures | sweep``.
+"""Command line: ``kpverify audit | claims | replay | prove | simulate | figures | sweep``.
 
 Every bad input ends in one line on stderr and exit status 2, never a traceback.  Without
 ``--out`` the commands write into ``kpverify-out/`` (git ignores it); ``--out reports`` rewrites
 the committed report.
 
 Exit status: 0 success (an audit that refutes a theorem ran successfully);
-1 ``audit --fail-on`` matched, or ``replay`` did not reproduce the violation;
+1 ``audit --fail-on`` matched, ``replay`` did not reproduce the violation, or ``prove`` did not prove it;
 2 bad input (and a bare ``kpverify``); 130 interrupted.
 """
 
@@ -26,6 +26,7 @@ OPTIONS = {
               "kind": "--executor", "check": "--check"},
     "claims": {"claims_file": "--claims-file"},
     "replay": {"rrd": "--rrd", "claims_file": "--claims-file"},
+    "prove": {"precision": "--precision"},
     "simulate": {"rrd": "--rrd", "png": "--png", "method": "--method", "dt": "--dt", "claims_file": "--claims-file"},
     "figures": {"out": "--out"},
     "sweep": {"hz": "--hz", "K": "--K", "A": "--A", "grid": "--hz x --K x --A", "out": "--out", "resume": "--resume",
@@ -170,6 +171,24 @@ def cmd_replay(args) -> int:
     return 0 if outcome.reproduces else 1
 
 
+def cmd_prove(args) -> int:
+    """``kpverify prove FILE.json``: the rigorous ball-arithmetic check of a counterexample (kpverify.proofs)."""
+    from .io import load_json
+    from .proofs import prove_counterexample
+
+    result = prove_counterexample(load_json(args.file, "counterexample"), precision=args.precision)
+    if result.violation_enclosure is not None:
+        lo, hi = result.violation_enclosure
+        print(f"violation enclosure: [{lo!r}, {hi!r}]")
+    for step in result.steps:
+        print(f"checked: {step}")
+    print(f"{result.status} ({result.precision_bits} bits, {result.seconds:.2f} s)"
+          + (f": {result.reason}" if result.reason else ""))
+    if not result.proved:
+        print(f"kpverify prove: {result.status}: {result.reason}", file=sys.stderr)
+    return 0 if result.proved else 1
+
+
 def cmd_simulate(args) -> int:
     from .replay import check_png_path, check_rrd_path, simulate, write_simulation_outputs
 
@@ -261,6 +280,7 @@ COMMANDS = {
     "audit": ("run every claim of the paper and write the theorem audit report", cmd_audit),
     "claims": ("list the claims: ids, variants, one-line statements and where the paper states them", cmd_claims),
     "replay": ("re-solve a stored counterexample with both methods", cmd_replay),
+    "prove": ("check a stored counterexample rigorously with ball arithmetic (independent of the solvers)", cmd_prove),
     "simulate": ("solve a scenario JSON and summarise it", cmd_simulate),
     "figures": ("reproduce the paper's numerical section (Figs. 3-5)", cmd_figures),
     "sweep": ("steady-state max|e| of the Fig. 5 kind over an (f, K, A) grid, locally or on dask", cmd_sweep),
@@ -323,6 +343,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the Python file defining the counterexample's claim, if it is not a built-in one")
     r.epilog = ("exit status: 0 the violation reproduces (certified again with both methods); 1 it does not; "
                 "2 bad input")
+
+    pr = p["prove"]
+    pr.add_argument("file", metavar="FILE.json", help="a counterexample written by kpverify audit")
+    pr.add_argument("--precision", type=int, default=128, metavar="BITS",
+                    help="starting Arb precision in bits (doubled up to 1024 while a step needs more; default 128)")
+    pr.epilog = "exit status: 0 proved; 1 not proved or unsupported (the line says which step and why); 2 bad input"
 
     s = p["simulate"]
     s.add_argument("scenario", metavar="SCENARIO.json", help="a scenario file (format: docs/scenarios.md; examples/*.json) or a counterexample file")

@@ -9,7 +9,7 @@
 3. The per-case work cap (``kpverify.work.WorkMeter(cap=...)``) ends a runaway solve, and
    ``kpverify.claims.base.measure`` reports it as an undecided case.
 
-Regressions and the cases the loops still get wrong (strict xfails, minimal reproducers) are at the end.
+Regressions for the event-handling bugs these tests found (minimal reproducers) are at the end.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from hypothesis import strategies as st
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from highprec import solve_highprec  # noqa: E402
-from test_solver_accuracy import N_TIMES, Comparison, assert_accurate, plays  # noqa: E402
+from test_solver_accuracy import ATOL, N_TIMES, Comparison, assert_accurate, plays  # noqa: E402
 from test_solver_accuracy import signals as accuracy_signals  # noqa: E402
 
 from kpverify import GeneralizedPlay, MSMAModel, ParallelPlays, PiecewiseLinear, Play  # noqa: E402
@@ -35,6 +35,7 @@ from kpverify.curves import TanhCurve  # noqa: E402
 from kpverify.operators import PrandtlIshlinskii, SaturatedPlay, Stop  # noqa: E402
 from kpverify.signals import Constant, PiecewiseLinearSignal, SaturatingBurst, Sine, Step, Sum  # noqa: E402
 from kpverify.solvers import solve  # noqa: E402
+from kpverify.solvers.solve import amplification  # noqa: E402
 from kpverify.solvers.reference import ReferenceSolver  # noqa: E402
 from kpverify.solvers.solution import EventList  # noqa: E402
 from kpverify.work import WorkCapExceeded, WorkMeter  # noqa: E402
@@ -149,11 +150,26 @@ def n_turns(sol) -> int:
     return sum(e.kind == "turn" for e in sol.events)
 
 
-def assert_all_accurate(name, op, r, *, K, u0, t_end, w0=None, turns=None):
-    """Both loops accurate against highprec and agreeing with each other; ``turns``: the known count."""
+def assert_sensitively_accurate(c, op, r, *, K, u0, t_end, w0=None):
+    """``assert_accurate`` with the 'sensitivity' error estimate (budget x the flow's measured amplification):
+    a flow that grazes a knot at every turn amplifies perturbations ~10x per half period, which the default
+    'budget' estimate does not claim to cover (test_solver_accuracy_events.py, the strict xfail there)."""
+    assert c.sol.success, c.sol.message
+    assert c.err <= ATOL and c.err_state <= ATOL, c.row()
+    factor = amplification(op, r, K, u0, w0, t_end, c.sol)
+    assert c.err <= c.sol.error_estimate * factor, f"sensitivity estimate not honest (x{factor:.3g}): " + c.row()
+    assert not c.missed_turns(), f"turning points missed at {c.missed_turns()}: " + c.row()
+
+
+def assert_all_accurate(name, op, r, *, K, u0, t_end, w0=None, turns=None, sensitive=False):
+    """Both loops accurate against highprec and agreeing with each other; ``turns``: the known count;
+    ``sensitive``: the flow amplifies errors, so its estimate is the 'sensitivity' one."""
     cf, cs = hp_compare(name, op, r, K=K, u0=u0, t_end=t_end, w0=w0)
-    assert_accurate(cf)
-    assert_accurate(cs)
+    for c in (cf, cs):
+        if sensitive:
+            assert_sensitively_accurate(c, op, r, K=K, u0=u0, t_end=t_end, w0=w0)
+        else:
+            assert_accurate(c)
     assert_loops_agree(cf.sol, cs.sol, r, t_end)
     if turns is not None:
         assert len(cf.hp.turn_times()) == turns, cf.row()
@@ -449,7 +465,7 @@ def _check_graze(K, omega, phase, c, deltas):
         for delta in deltas:
             u0 = 1.0 - c * (1.0 - math.sin(phase)) + delta
             assert_all_accurate(f"graze K={K:.4g} omega={omega:.4g} phase={phase:.4g} c={c:.3g} delta={delta:g}",
-                                op, r, K=K, u0=u0, w0=0.0, t_end=t_end, turns=len(zeros))
+                                op, r, K=K, u0=u0, w0=0.0, t_end=t_end, turns=len(zeros), sensitive=True)
 
 
 @GRAZE
@@ -577,7 +593,7 @@ def test_measure_reports_the_work_cap_as_undecided():
 
 
 # ---------------------------------------------------------------------------------------------
-# event-handling regressions and known failures (minimal reproducers; strict xfails: the solver's)
+# event-handling regressions (minimal reproducers of the bugs these tests found)
 # ---------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("compiled", [True, False], ids=["compiled", "python"])
 def test_subnormal_slope(compiled):
@@ -642,10 +658,9 @@ SLOW_TURN = (  # found by the long property sweep (seed 1): two equal saturated 
     0.9070127955385008, 0.0, 2.1030572923429878)
 
 
-@pytest.mark.xfail(strict=True, reason="compiled loop: after the turn at t = 1.874280146 (|r'| = 0.019, g = -6e-17) "
-                   "the next phase turns again within h_min and records a 'rest' of 2.1e-10 s; the Python loop does "
-                   "not; both agree with highprec to 4e-16")
 def test_no_spurious_rest_after_a_slow_turn():
+    """Regression: after the turn at t = 1.874280146 (|r'| = 0.019, g = -6e-17) the compiled loop turned again
+    within h_min and recorded a 'rest' of 2.1e-10 s (the Python loop did not; both agreed with highprec)."""
     op, r, K, u0, t_end = SLOW_TURN
     fast, slow = run_loops(op, r, K, u0, None, t_end)
     assert [e.t for e in slow.events if e.kind == "rest"] == []

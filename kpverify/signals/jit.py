@@ -258,34 +258,42 @@ def _step_dbounds(d, o, t0, t1):
 
 # --- sine terms: data = [offset, amplitude, omega, phase] --------------------------------------
 @njit(cache=True)
-def _sine_exp(d, o, t0, t1, lam):
+def _sine_exp_value(d, o, t0, t1, lam):
+    """(E(t0, t1; lam), r(t1)) of a sine term: the phase at t1 is reduced once for both."""
     offset, amp, w, ph = d[o], d[o + 1], d[o + 2], d[o + 3]
     D = t1 - t0
     part_o = offset * phi1(lam, D)
     if amp == 0.0:
-        return part_o
+        return part_o, offset
     x, y = lam * D, w * D
-    z = complex(x, y)
-    if abs(z) <= 1.0:
+    if x * x + y * y <= 1.0:
+        z = complex(x, y)
         mz = -z
         acc = complex(_INV_FACT[21], 0.0)
         for k in range(21, 0, -1):
             acc = acc * mz + _INV_FACT[k]
-        val = D * acc
+        vr, vi = D * acc.real, D * acc.imag
     else:
         ha, la = reduced_phase(w, t0, 0.0)
         hb, lb = reduced_phase(w, t1, 0.0)
         yr = (hb - ha) + (lb - la)
         ex = math.exp(-x)
         sh = math.sin(0.5 * yr)
-        nr = -math.expm1(-x) + ex * 2.0 * sh * sh
+        nr = -math.expm1(-x) + ex * 2.0 * (sh * sh)
         ni = ex * math.sin(yr)
-        val = complex(nr, ni) / complex(lam, w)
+        # (nr + i ni) / (lam + i w), w > 0
+        den = lam * lam + w * w
+        vr, vi = (nr * lam + ni * w) / den, (ni * lam - nr * w) / den
     hi, lo = reduced_phase(w, t1, ph)
     sh, ch = math.sin(hi), math.cos(hi)
     sb, cb = sh + ch * lo, ch - sh * lo
-    part_a = amp * (sb * val.real + cb * val.imag)
-    return part_o + part_a
+    part_a = amp * (sb * vr + cb * vi)
+    return part_o + part_a, offset + amp * sb
+
+
+@njit(cache=True)
+def _sine_exp(d, o, t0, t1, lam):
+    return _sine_exp_value(d, o, t0, t1, lam)[0]
 
 
 @njit(cache=True)
@@ -365,6 +373,32 @@ def r_dbounds(codes, offs, sizes, d, t0, t1):
         lo += a
         hi += b
     return lo, hi
+
+
+@njit(cache=True)
+def r_exp_integral_value(codes, offs, sizes, d, t0, t1, lam):
+    """(E(t0, t1; lam), r(t1)) in one pass (t1 > t0): what a piece needs for u and e at one time."""
+    total = 0.0
+    comp = 0.0
+    value = 0.0
+    for i in range(codes.size):
+        c, o = codes[i], offs[i]
+        if c == SINE:
+            x, v = _sine_exp_value(d, o, t0, t1, lam)
+        elif c == CONSTANT:
+            x, v = d[o] * phi1(lam, t1 - t0), d[o]
+        elif c == STEP:
+            x, v = _step_exp(d, o, t0, t1, lam), _step_eval(d, o, t1)
+        else:
+            n = int(d[o + 1])
+            T = d[o]
+            x = _pl_exp(d, o, n, t0, t1, lam)
+            v = _pl_interp(d, o, n, np.fmod(t1, T) if T != 0.0 else t1)
+        if codes.size == 1:
+            return x, v
+        total, comp = _add(total, comp, x)
+        value += v
+    return total + comp, value
 
 
 @njit(cache=True)

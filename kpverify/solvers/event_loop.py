@@ -17,7 +17,7 @@ import math
 import numpy as np
 from ..jitcache import njit
 
-from ..signals.jit import r_dbounds, r_deriv, r_eval, r_exp_integral
+from ..signals.jit import r_dbounds, r_deriv, r_eval, r_exp_integral, r_exp_integral_value
 from . import reference
 
 #: one source with the Python loop: its plain-float helpers, compiled as they are
@@ -112,6 +112,21 @@ def piece_u(sig, P, t, cnt):
 
 
 @njit(cache=True)
+def piece_ug(sig, P, t, cnt):
+    """(u(t), g(t)) on the piece, sharing the signal's work at t (one evaluation)."""
+    codes, offs, sizes, data = sig
+    dt = t - P[0]
+    if dt <= 0.0:
+        return P[1], piece_g(sig, P, t, P[1])
+    cnt[0] += 1
+    E, rt = r_exp_integral_value(codes, offs, sizes, data, P[0], t, P[4])
+    u = P[1] + P[5] * (E - P[2] * _phi1(P[4], dt))
+    if t >= P[6]:
+        rt = r_eval(codes, offs, sizes, data, P[7])
+    return u, rt - (P[2] + P[3] * (u - P[1]))
+
+
+@njit(cache=True)
 def piece_g(sig, P, t, u):
     codes, offs, sizes, data = sig
     tr = P[7] if t >= P[6] else t
@@ -132,10 +147,9 @@ def _excluded(sig, P, d, a, b, ga, gb, tol):
 
 @njit(cache=True)
 def _f(sig, P, mode, d, x_end, t, cnt):
-    u = piece_u(sig, P, t, cnt)
     if mode == 0:
-        return u - x_end
-    return d * piece_g(sig, P, t, u)
+        return piece_u(sig, P, t, cnt) - x_end
+    return d * piece_ug(sig, P, t, cnt)[1]
 
 
 @njit(cache=True)
@@ -186,14 +200,14 @@ def brentq(sig, P, mode, d, x_end, xa, xb, xtol, rtol, maxiter, cnt):
 def _refine_turn(sig, P, d, a, b, cnt):
     """(the turn in (a, b], the point just before it): Brent's root, reported on the side where d g <= 0,
     and the point where d g >= 0 that the first-turn proof checks up to (reference.py)."""
-    fa = d * piece_g(sig, P, a, piece_u(sig, P, a, cnt))
+    fa = d * piece_ug(sig, P, a, cnt)[1]
     if fa <= 0:
         return a, a
     xtol = 4 * EPS * max(1.0, abs(b))
     t = brentq(sig, P, 1, d, 0.0, a, b, xtol, 4 * EPS, 200, cnt)
-    if d * piece_g(sig, P, t, piece_u(sig, P, t, cnt)) > 0:
+    if d * piece_ug(sig, P, t, cnt)[1] > 0:
         t2 = min(b, t + 2 * (xtol + 4 * EPS * abs(t)))
-        if d * piece_g(sig, P, t2, piece_u(sig, P, t2, cnt)) <= 0:
+        if d * piece_ug(sig, P, t2, cnt)[1] <= 0:
             return t2, t
     return t, t
 
@@ -221,7 +235,7 @@ def _first_turn(sig, P, d, a, b, ga, gb, tol, h_min, K, lip, cnt, acc):
         if d * gb < -tol and b - a > hm and top < 254:
             # a sign change inside: Brent's root t*, proved first when [a, t*] is excluded; else bisect
             ts, tb = _refine_turn(sig, P, d, a, b, cnt)
-            if ts <= a or _excluded(sig, P, d, a, tb, ga, piece_g(sig, P, tb, piece_u(sig, P, tb, cnt)), tol):
+            if ts <= a or _excluded(sig, P, d, a, tb, ga, piece_ug(sig, P, tb, cnt)[1], tol):
                 return ts
         if b - a <= hm or top >= 254:
             if d * gb < -tol:
@@ -231,7 +245,7 @@ def _first_turn(sig, P, d, a, b, ga, gb, tol, h_min, K, lip, cnt, acc):
             acc[0] += K * lip * B * (b - a) ** 2
             continue
         m = 0.5 * (a + b)
-        gm = piece_g(sig, P, m, piece_u(sig, P, m, cnt))
+        gm = piece_ug(sig, P, m, cnt)[1]
         stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3] = m, b, gm, gb
         stack[top + 1, 0], stack[top + 1, 1], stack[top + 1, 2], stack[top + 1, 3] = a, m, ga, gm
         top += 2
@@ -246,8 +260,7 @@ def _integrate_piece(sig, P, d, t, g, t_win, x_end, tol, h_min, h, K, lip, cnt, 
     while True:
         cnt[1] = 0
         b = min(a + hh, t_win)
-        ub = piece_u(sig, P, b, cnt)
-        gb = piece_g(sig, P, b, ub)
+        ub, gb = piece_ug(sig, P, b, cnt)
         t_turn = _first_turn(sig, P, d, a, b, ga, gb, tol, h_min, K, lip, cnt, acc)
         turned = not math.isnan(t_turn)
         t_stop = t_turn if turned else b

@@ -1,0 +1,253 @@
+"""Ball closed forms of the supported inputs r(t) (arXiv:2603.03891, docs/proofs.md).
+
+A signal is cut at its breakpoints into pieces on which it is a finite sum of *atoms*:
+``("poly", a, b, s0)`` = a + b (t - s0) and ``("sin", A, omega, phi)`` = A sin(omega t + phi).
+On a piece every atom has an exact integral against e^{-lam (t - s)}.  Supported: Constant,
+Step, Sine, PiecewiseLinearSignal (periodic or not) and Sum of them; anything else raises
+``Unsupported``.  Only the validated signal objects' parameters are read.
+"""
+
+from __future__ import annotations
+
+from flint import arb
+
+from .balls import Unsupported
+
+INF = float("inf")
+
+
+class BallSignal:
+    """A supported signal: breakpoints, atoms of the piece starting at a breakpoint, tail, period, mean."""
+
+    def __init__(self, sig):
+        self.parts = []  # (kind, data) for the leaves of a Sum
+        self._collect(sig)
+
+    def _collect(self, sig):
+        kind = getattr(sig, "kind", None)
+        if kind == "sum":
+            for t in sig.terms:
+                self._collect(t)
+        elif kind == "constant":
+            self.parts.append(("pl", ([0.0], [float(sig.value)], None)))
+        elif kind == "step":
+            t0, rise, v0, v1 = float(sig.t0), float(sig.rise), float(sig.initial), float(sig.value)
+            if t0 == 0.0 and rise == 0.0:
+                self.parts.append(("pl", ([0.0], [v1], None)))
+            elif rise == 0.0:
+                self.parts.append(("jump", (t0, v0, v1)))
+            else:
+                knots_t = [0.0, t0] if t0 > 0 else [0.0]
+                vals = [v0, v0] if t0 > 0 else [v0]
+                self.parts.append(("pl", (knots_t, vals, None, (t0, rise, v1))))
+        elif kind == "sine":
+            self.parts.append(("sin", (float(sig.offset), float(sig.amplitude), float(sig.omega), float(sig.phase))))
+        elif kind == "piecewise_linear":
+            per = sig._period
+            self.parts.append(("pl", ([float(x) for x in sig.t], [float(v) for v in sig.values],
+                                      None if per is None else float(per))))
+        else:
+            raise Unsupported(f"signal kind {kind!r} (no rigorous closed form)")
+
+    # ------------------------------------------------------------------ structure
+    @staticmethod
+    def _pl_knots(data):
+        t, v, per = data[0], data[1], data[2]
+        ts = [arb(x) for x in t]
+        vs = [arb(x) for x in v]
+        if len(data) > 3:  # a ramped step: knot t0 + rise (exact in arb)
+            t0, rise, v1 = data[3]
+            ts.append(arb(t0) + arb(rise))
+            vs.append(arb(v1))
+        return ts, vs, per
+
+    def breakpoints(self, t_end: float):
+        """Exact breakpoints in (0, t_end) (arb, sorted, unique)."""
+        pts = []
+        for kind, data in self.parts:
+            if kind == "jump":
+                if 0 < data[0] < t_end:
+                    pts.append(arb(data[0]))
+            elif kind == "pl":
+                ts, _, per = self._pl_knots(data)
+                if per is None:
+                    pts += [x for x in ts if x > 0 and x < t_end]
+                else:
+                    P = arb(per)
+                    k = 0
+                    while P * k < t_end:
+                        pts += [P * k + x for x in ts if P * k + x > 0 and P * k + x < t_end]
+                        k += 1
+                        if k > 100000:
+                            raise Unsupported("a periodic input with more than 1e5 periods over the horizon")
+        pts.sort(key=lambda x: float(x.mid()))
+        out = []
+        for p in pts:
+            if not out or not (p == out[-1]):
+                out.append(p)
+        return out
+
+    def atoms(self, s: arb):
+        """The atoms valid on the piece that starts at the exact time s (s itself a breakpoint or 0 or inside)."""
+        out = []
+        for kind, data in self.parts:
+            if kind == "sin":
+                off, A, om, ph = data
+                out.append(("poly", arb(off), arb(0), arb(0)))
+                if A != 0.0:
+                    out.append(("sin", arb(A), arb(om), arb(ph)))
+            elif kind == "jump":
+                t0, v0, v1 = data
+                out.append(("poly", arb(v1 if s >= arb(t0) else v0), arb(0), arb(0)))
+            else:
+                ts, vs, per = self._pl_knots(data)
+                base = arb(0)
+                local = s
+                if per is not None:
+                    P = arb(per)
+                    k = (s / P).floor()
+                    if not k.is_exact():
+                        raise Unsupported("a periodic input whose period count at a breakpoint is not exact")
+                    base = P * k
+                    local = s - base
+                    if local >= P:  # s at a multiple of the period
+                        base, local = base + P, local - P
+                j = 0
+                while j + 1 < len(ts) and ts[j + 1] <= local:
+                    j += 1
+                if j + 1 >= len(ts):
+                    out.append(("poly", vs[-1], arb(0), arb(0)))
+                else:
+                    slope = (vs[j + 1] - vs[j]) / (ts[j + 1] - ts[j])
+                    out.append(("poly", vs[j], slope, base + ts[j]))
+        return out
+
+    def tail_start(self):
+        """A time after which r is constant (exact float), or None (periodic or non-constant sine)."""
+        t = 0.0
+        for kind, data in self.parts:
+            if kind == "sin":
+                if data[1] != 0.0:
+                    return None
+            elif kind == "jump":
+                t = max(t, data[0])
+            else:
+                ts, vs, per = self._pl_knots(data)
+                if per is not None and any(not (v == vs[0]) for v in vs):
+                    return None
+                if per is None:
+                    t = max(t, float(ts[-1].upper()))
+        return t
+
+    def period(self):
+        """The exact period as a ball (None if aperiodic or not a common period of the parts)."""
+        pers = []
+        for kind, data in self.parts:
+            if kind == "sin" and data[1] != 0.0:
+                pers.append(2 * arb.pi() / arb(data[2]))
+            elif kind == "sin":
+                pers.append(2 * arb.pi() / arb(data[2]))
+            elif kind == "pl" and data[2] is not None:
+                pers.append(arb(data[2]))
+            elif kind == "jump" or (kind == "pl" and len(data[0]) > 1):
+                return None
+        if not pers:
+            return None
+        P = pers[0]
+        for q in pers[1:]:
+            if not (q.is_exact() and P.is_exact() and q == P) and not (q is P):
+                if not P.overlaps(q):
+                    return None
+                raise Unsupported("a sum of periodic inputs whose common period is not exact")
+        return P
+
+    def mean(self):
+        """The mean over one period (exact ball), for periodic signals."""
+        m = arb(0)
+        for kind, data in self.parts:
+            if kind == "sin":
+                m += arb(data[0])
+            elif kind == "pl":
+                ts, vs, per = self._pl_knots(data)
+                if per is None:
+                    if len(ts) > 1:
+                        raise Unsupported("mean of an aperiodic input")
+                    m += vs[0]
+                else:
+                    acc = arb(0)
+                    for j in range(len(ts) - 1):
+                        acc += (vs[j] + vs[j + 1]) * (ts[j + 1] - ts[j]) / 2
+                    m += acc / arb(per)
+            else:
+                raise Unsupported("mean of a step input")
+        return m
+
+    def bounds(self):
+        """(inf r, sup r) as balls (interval sum of the parts)."""
+        lo_, hi_ = arb(0), arb(0)
+        for kind, data in self.parts:
+            if kind == "sin":
+                lo_ += arb(data[0]) - abs(arb(data[1]))
+                hi_ += arb(data[0]) + abs(arb(data[1]))
+            elif kind == "jump":
+                lo_ += arb(min(data[1], data[2]))
+                hi_ += arb(max(data[1], data[2]))
+            else:
+                vs = self._pl_knots(data)[1]
+                lo_ += min(vs, key=lambda x: float(x.mid()))
+                hi_ += max(vs, key=lambda x: float(x.mid()))
+        return lo_, hi_
+
+
+def is_constant(atoms) -> bool:
+    return all(a[0] == "poly" and a[2].is_zero() for a in atoms)
+
+
+def value(atoms, t: arb) -> arb:
+    out = arb(0)
+    for a in atoms:
+        if a[0] == "poly":
+            out += a[1] + a[2] * (t - a[3])
+        else:
+            out += a[1] * (a[2] * t + a[3]).sin()
+    return out
+
+
+def deriv(atoms, t: arb) -> arb:
+    out = arb(0)
+    for a in atoms:
+        if a[0] == "poly":
+            out += a[2]
+        else:
+            out += a[1] * a[2] * (a[2] * t + a[3]).cos()
+    return out
+
+
+def phi(lam: arb, tau: arb) -> arb:
+    """int_0^tau e^{-lam (tau - s)} ds."""
+    if lam.is_zero():
+        return tau
+    return -(-lam * tau).expm1() / lam
+
+
+def kernel(atoms, lam: arb, t0: arb, t: arb) -> arb:
+    """int_{t0}^{t} e^{-lam (t - s)} r(s) ds, exactly (closed form per atom)."""
+    tau = t - t0
+    ph = phi(lam, tau)
+    E = (-lam * tau).exp()
+    out = arb(0)
+    for a in atoms:
+        if a[0] == "poly":
+            c0 = a[1] + a[2] * (t0 - a[3])
+            if a[2].is_zero():
+                out += c0 * ph
+            elif lam.is_zero():
+                out += c0 * tau + a[2] * tau * tau / 2
+            else:
+                out += c0 * ph + a[2] * (tau - ph) / lam
+        else:
+            A, om, p = a[1], a[2], a[3]
+            s0, c0 = (om * t0 + p).sin_cos()
+            s1, c1 = (om * t + p).sin_cos()
+            out += A * (lam * (s1 - E * s0) - om * (c1 - E * c0)) / (lam * lam + om * om)
+    return out
