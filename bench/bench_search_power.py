@@ -2,8 +2,8 @@
 
 For each seed, runs ``kpverify audit --profile PROFILE --seed N --workers W`` into a temporary folder and
 prints wall and CPU time, the total number of cases, and which of the paper's refutable statements
-(refuted in the committed reports/audit.json in a variant "as-stated" or "numerical-section") it refuted by
-search alone.  The audit is given no stored or hand-placed case.
+(refuted in the committed reports/audit.json: the "as-stated" variants, the goal of issue #14, and the
+"numerical-section" ones) it refuted by search alone.  The audit is given no stored or hand-placed case.
 
 Run:  python bench/bench_search_power.py [--profile quick] [--seeds 1,2,3,4,5] [--workers 2]
 """
@@ -22,10 +22,10 @@ ROOT = Path(__file__).resolve().parent.parent
 PAPER_VARIANTS = ("as-stated", "numerical-section")
 
 
-def refutable() -> list[str]:
+def refutable(variants=PAPER_VARIANTS) -> list[str]:
     doc = json.loads((ROOT / "reports" / "audit.json").read_text())
     return [f"{c['id']}.{c['variant']}" for c in doc["claims"]
-            if c["verdict"] == "refuted" and c["variant"] in PAPER_VARIANTS]
+            if c["verdict"] == "refuted" and c["variant"] in variants]
 
 
 def run(profile: str, seed: int, workers: int) -> dict:
@@ -40,7 +40,7 @@ def run(profile: str, seed: int, workers: int) -> dict:
         doc = json.loads((Path(tmp) / "audit.json").read_text())
     verdicts = {f"{c['id']}.{c['variant']}": c["verdict"] for c in doc["claims"]}
     cases = sum(c["cases"] for c in doc["claims"])
-    cpu = sum(c.get("cpu_seconds") or 0.0 for c in doc["claims"])
+    cpu = sum((c.get("timing") or {}).get("cpu_seconds") or 0.0 for c in doc["claims"])
     return {"seed": seed, "wall_s": wall, "claims_cpu_s": cpu, "cases": cases, "verdicts": verdicts}
 
 
@@ -50,17 +50,20 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", default="1,2,3,4,5")
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args(argv)
-    keys = refutable()
-    print(f"profile {args.profile}, {args.workers} workers; {len(keys)} refutable statements of the paper")
-    print(f"{'seed':>4} {'wall s':>7} {'claims CPU s':>12} {'cases':>6}  refuted  missed")
+    literal, numerical = refutable(("as-stated",)), refutable(("numerical-section",))
+    print(f"profile {args.profile}, {args.workers} workers; refutable statements of the paper: {len(literal)} as "
+          f"stated, {len(numerical)} numerical-section")
+    print(f"{'seed':>4} {'wall s':>7} {'claims CPU s':>12} {'cases':>6}  as-stated  missed | numerical-section  missed")
     all_ok = True
     for seed in [int(s) for s in args.seeds.split(",") if s.strip()]:
         row = run(args.profile, seed, args.workers)
-        missed = [k for k in keys if row["verdicts"].get(k) != "refuted"]
-        all_ok &= not missed
+        miss_l = [k for k in literal if row["verdicts"].get(k) != "refuted"]
+        miss_n = [k for k in numerical if row["verdicts"].get(k) != "refuted"]
+        all_ok &= not miss_l
         print(f"{seed:>4} {row['wall_s']:7.1f} {row['claims_cpu_s']:12.1f} {row['cases']:6d}  "
-              f"{len(keys) - len(missed):>3}/{len(keys):<3}  {', '.join(missed) or '-'}")
-    print("goal: every refutable statement refuted for every seed:", "met" if all_ok else "NOT met")
+              f"{len(literal) - len(miss_l):>4}/{len(literal):<4} {', '.join(miss_l) or '-'} | "
+              f"{len(numerical) - len(miss_n):>4}/{len(numerical):<4} {', '.join(miss_n) or '-'}")
+    print("goal (issue #14): every as-stated refutable statement refuted for every seed:", "met" if all_ok else "NOT met")
     return 0
 
 

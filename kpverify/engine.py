@@ -28,7 +28,7 @@ from .coverage import CoverageCounter
 from .dynamics import REFERENCE
 from .interrupts import check as check_interrupt
 from .jsonvalues import encode, encode_float
-from .work import WorkMeter
+from .work import WorkCapExceeded, WorkMeter
 
 #: Search size per claim for each audit profile (``kpverify audit --profile``): at most
 #: ``max_examples`` cases and about ``work_budget`` solver work units (``kpverify.work``; a unit is
@@ -113,6 +113,26 @@ class _Violation(Exception):
 
 class _OutOfBudget(BaseException):
     """Ends a search whose budget is spent (not an Exception: Hypothesis lets it through)."""
+
+
+def capped_cases(strategy, cap: float | None):
+    """``strategy`` whose every draw may spend at most ``cap`` work units: strategies that solve (periodic
+    candidates found by Poincare iteration) would otherwise draw without any bound; a draw over the cap
+    is rejected (not a case)."""
+    if cap is None:
+        return strategy
+    from hypothesis import reject
+    from hypothesis import strategies as st
+
+    @st.composite
+    def draw_capped(draw):
+        with WorkMeter(cap=cap):
+            try:
+                return draw(strategy)
+            except WorkCapExceeded:
+                reject()
+
+    return draw_capped()
 
 
 def significant(ev) -> bool:
@@ -212,7 +232,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
             failures.append((case, ev))
             raise _Violation(f"{claim.key}: lhs {ev.lhs!r} > rhs {ev.rhs!r}")
 
-    test = given(claim.cases())(probe)
+    test = given(capped_cases(claim.cases(), cap))(probe)
     for case in explicit_cases:
         test = example(case)(test)
     test = settings(

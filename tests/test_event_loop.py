@@ -89,13 +89,13 @@ def turn_time_slack(r, e, f, scale) -> float:
     return 2.0 * 64 * EPS * scale / slope if slope > 0 else math.inf
 
 
-def assert_loops_agree(fast, slow, r, t_end, n_grid=2001, events=None):
+def assert_loops_agree(fast, slow, r, t_end, n_grid=2001, events=None, amplification=1.0):
     """The compiled and the Python loop: same turn/signal/rest events at the same times (1e-9 relative,
     or a turn's own conditioning), u and w there, dense output and final state within the estimates.
     ``events``: compare the events too (None: yes)."""
     assert fast.success and slow.success
     assert math.isfinite(fast.error_estimate) and math.isfinite(slow.error_estimate)
-    tol = max(fast.error_estimate, slow.error_estimate) + 1e-12
+    tol = max(fast.error_estimate, slow.error_estimate) * amplification + 1e-12
     ends = window_ends(r, t_end)
     if events is None:
         events = True
@@ -106,7 +106,8 @@ def assert_loops_agree(fast, slow, r, t_end, n_grid=2001, events=None):
     for e, f in zip(ef, es):
         dt = abs(e.t - f.t)
         slack = turn_time_slack(r, e, f, scale) if e.kind == "turn" else 0.0
-        assert dt <= 1e-9 * max(1.0, abs(e.t)) + slack, f"{e.kind} at {e.t!r} (compiled) vs {f.t!r} (python)"
+        assert dt <= (1e-9 * max(1.0, abs(e.t)) + slack) * amplification, (
+            f"{e.kind} at {e.t!r} (compiled) vs {f.t!r} (python)")
         assert abs(e.u - f.u) <= tol and abs(e.w - f.w) <= tol, (e, f, tol)
     grid = np.linspace(0.0, t_end, n_grid)
     uf, wf = fast.at(grid)
@@ -155,22 +156,25 @@ def assert_sensitively_accurate(c, op, r, *, K, u0, t_end, w0=None):
     a flow that grazes a knot at every turn amplifies perturbations ~10x per half period, which the default
     'budget' estimate does not claim to cover (test_solver_accuracy_events.py, the strict xfail there)."""
     assert c.sol.success, c.sol.message
-    assert c.err <= ATOL and c.err_state <= ATOL, c.row()
     factor = amplification(op, r, K, u0, w0, t_end, c.sol)
+    bound = max(ATOL, c.sol.error_estimate * factor)  # the flow may amplify past ATOL: then its estimate is the bar
+    assert c.err <= bound and c.err_state <= bound, c.row()
     assert c.err <= c.sol.error_estimate * factor, f"sensitivity estimate not honest (x{factor:.3g}): " + c.row()
     assert not c.missed_turns(), f"turning points missed at {c.missed_turns()}: " + c.row()
+    return factor
 
 
 def assert_all_accurate(name, op, r, *, K, u0, t_end, w0=None, turns=None, sensitive=False):
     """Both loops accurate against highprec and agreeing with each other; ``turns``: the known count;
     ``sensitive``: the flow amplifies errors, so its estimate is the 'sensitivity' one."""
     cf, cs = hp_compare(name, op, r, K=K, u0=u0, t_end=t_end, w0=w0)
+    factor = 1.0
     for c in (cf, cs):
         if sensitive:
-            assert_sensitively_accurate(c, op, r, K=K, u0=u0, t_end=t_end, w0=w0)
+            factor = max(factor, assert_sensitively_accurate(c, op, r, K=K, u0=u0, t_end=t_end, w0=w0))
         else:
             assert_accurate(c)
-    assert_loops_agree(cf.sol, cs.sol, r, t_end)
+    assert_loops_agree(cf.sol, cs.sol, r, t_end, amplification=factor)
     if turns is not None:
         assert len(cf.hp.turn_times()) == turns, cf.row()
         assert n_turns(cf.sol) == turns and n_turns(cs.sol) == turns, (

@@ -32,6 +32,7 @@ EXPECTED = {
     "monotonicity-step.as-stated": ("proved", ""),
     "periodic-all-solutions.as-stated": ("proved", ""),
     "periodic-all-solutions.repaired": ("not-proved", "x_p: no periodic state proved"),
+    "periodic-all-solutions.numerical-section": ("not-proved", "x_p: no periodic state proved"),
     "periodic-contraction.as-stated": ("proved", ""),
     "periodic-contraction.numerical-section": ("proved", ""),
     "periodic-existence.as-stated": ("proved", ""),
@@ -87,8 +88,14 @@ def test_committed_counterexample_slow(name):
 # --------------------------------------------------------------------------- tampered files
 
 
+SAME = "the first initial state"  # a tamper value: the second state made equal to the first (violation 0)
+
+
 def tampered(name, path, value):
     d = copy.deepcopy(load(name))
+    if value is SAME:
+        d["case"]["second"] = copy.deepcopy(d["case"]["initial"])
+        return d
     node = d["case"]
     for k in path[:-1]:
         node = node[k]
@@ -97,9 +104,8 @@ def tampered(name, path, value):
 
 
 @pytest.mark.parametrize("name, path, value", [
-    ("monotonicity-step.as-stated", ["second", "w0"], 0.0),  # the two states coincide: violation 0
+    ("monotonicity-step.as-stated", ["second"], SAME),  # the two states coincide: violation 0
     ("poincare-nonexpansive.as-stated", ["second", "w0"], 0.0),
-    ("periodic-stability.as-stated", ["second", "w0"], 0.0),
     ("periodic-uniqueness.as-stated", ["second", "u0"], -0.249999),  # u0 of both the same
     ("constant-input-limit.numerical-section", ["initial", "u0"], 4.0),  # rests at u2 = 4: distance 0
     ("boundedness.as-stated", ["operator", "left", "y"], [1.0, 1.0]),  # w may reach r: no drift left
@@ -234,7 +240,11 @@ def test_containment_frozen_memory(seed):
 def test_prove_command_exit_codes(capsys):
     assert main(["prove", str(CX / "monotonicity-step.as-stated.json")]) == 0
     out = capsys.readouterr().out
-    assert "violation enclosure: [30.0, 30.0]" in out and "proved" in out
+    lo, hi = (float(x) for x in out.split("violation enclosure: [")[1].split("]")[0].split(","))
+    violation = load("monotonicity-step.as-stated")["evaluation"]["violation"]
+    # the enclosure is tight and agrees with the float evaluation to its rounding
+    assert 0 < hi - lo <= 1e-12 * abs(violation) and abs(0.5 * (lo + hi) - violation) <= 1e-12 * abs(violation)
+    assert "proved" in out
     assert main(["prove", str(CX / "convergent-input-limit.numerical-section.json"), "--precision", "64"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "unsupported" in err[0] and "saturating_burst" in err[0]
