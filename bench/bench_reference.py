@@ -24,7 +24,6 @@ Run:  python bench/bench_reference.py [--quick] [--json out.json] [--no-cold]
 from __future__ import annotations
 
 import argparse
-import bisect
 import inspect
 import json
 import math
@@ -48,6 +47,7 @@ from kpverify import GeneralizedPlay, MSMAModel, PiecewiseLinear  # noqa: E402
 from kpverify.operators.parallel import PrandtlIshlinskii  # noqa: E402
 from kpverify.signals import Sine  # noqa: E402
 from kpverify.solvers import solve  # noqa: E402
+from kpverify.solvers.euler import scalar_curve  # noqa: E402
 from kpverify.solvers.reference import ReferenceSolver  # noqa: E402
 
 HZ = (0.01, 0.1, 1.0, 10.0)
@@ -202,23 +202,6 @@ def euler_compiled_covers(op) -> bool | None:
     return kernel_plan(op) is not None
 
 
-def _fast_curve(c: PiecewiseLinear):
-    """float -> float evaluation of a piecewise-linear curve (bisect), for LSODA's right-hand side."""
-    xs, ys = c.x.tolist(), c.y.tolist()
-    sl = c.slopes.tolist()
-    x0, xn, y0, yn, ls, rs = xs[0], xs[-1], ys[0], ys[-1], c.left_slope, c.right_slope
-
-    def f(x: float) -> float:
-        if x <= x0:
-            return y0 + ls * (x - x0)
-        if x >= xn:
-            return yn + rs * (x - xn)
-        i = bisect.bisect_right(xs, x) - 1
-        return ys[i] + sl[i] * (x - xs[i])
-
-    return f
-
-
 def _fast_signal(r):
     if type(r) is Sine:
         off, amp, om, ph = r.offset, r.amplitude, r.omega, r.phase
@@ -240,7 +223,7 @@ def lsoda_solve(op, r, K, t_end, dense=False, max_events=1_000_000):
     d = 1 if e > 0 else -1 if e < 0 else (1 if float(r.derivative(0.0)) >= 0 else -1)
     turns, nfev, segs = 0, 0, []
     while t < t_end:
-        b = _fast_curve(op.branch(state, u, d))
+        b = scalar_curve(op.branch(state, u, d))  # float -> float, bisect (the Euler loop's evaluator)
 
         def rhs(tt, y, b=b):
             return [K * (rf(tt) - b(y[0]))]

@@ -292,11 +292,6 @@ def _sine_exp_value(d, o, t0, t1, lam):
 
 
 @njit(cache=True)
-def _sine_exp(d, o, t0, t1, lam):
-    return _sine_exp_value(d, o, t0, t1, lam)[0]
-
-
-@njit(cache=True)
 def _sine_dbounds(d, o, t0, t1):
     amp, w, ph = d[o + 1], d[o + 2], d[o + 3]
     L = abs(amp) * w
@@ -406,19 +401,4 @@ def r_exp_integral(codes, offs, sizes, d, t0, t1, lam):
     """E(t0, t1; lam) = int_{t0}^{t1} exp(-lam (t1 - s)) r(s) ds, lam >= 0."""
     if t1 == t0:
         return 0.0
-    total = 0.0
-    comp = 0.0
-    for i in range(codes.size):
-        c, o = codes[i], offs[i]
-        if c == CONSTANT:
-            x = d[o] * phi1(lam, t1 - t0)
-        elif c == STEP:
-            x = _step_exp(d, o, t0, t1, lam)
-        elif c == SINE:
-            x = _sine_exp(d, o, t0, t1, lam)
-        else:
-            x = _pl_exp(d, o, int(d[o + 1]), t0, t1, lam)
-        if codes.size == 1:
-            return x
-        total, comp = _add(total, comp, x)
-    return total + comp
+    return r_exp_integral_value(codes, offs, sizes, d, t0, t1, lam)[0]

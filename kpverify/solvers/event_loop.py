@@ -17,11 +17,11 @@ import math
 import numpy as np
 from ..jitcache import njit
 
+from ..signals.jit import phi1 as _phi1
 from ..signals.jit import r_dbounds, r_deriv, r_eval, r_exp_integral, r_exp_integral_value
 from . import reference
 
 #: one source with the Python loop: its plain-float helpers, compiled as they are
-_phi1 = njit(cache=True)(reference._phi1)
 _tau_forward = njit(cache=True)(reference._tau_forward)
 _tau_backward = njit(cache=True)(reference._tau_backward)
 

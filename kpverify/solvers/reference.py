@@ -16,21 +16,12 @@ from scipy.optimize import brentq
 
 from ..errors import ParameterError
 from ..operators.program import plays_program
+from ..signals.kernels import phi1 as _phi1
 from ..signals.program import signal_program
 from ..work import DENSE_POINT, PYTHON_EVAL, REFERENCE_EVAL, WorkCapExceeded, charge, remaining
 from .solution import Event, EventList, Solution
 
 EPS = np.finfo(float).eps
-
-
-def _phi1(lam: float, dt: float) -> float:
-    """(1 - exp(-lam dt)) / lam, = dt at lam = 0, computed without cancellation."""
-    if lam == 0.0:
-        return dt
-    x = lam * dt
-    if x < 1e-8:
-        return dt * (1.0 - 0.5 * x + x * x / 6.0)
-    return -math.expm1(-x) / lam
 
 
 def _derivative_bounds(r, a: float, b: float) -> tuple[float, float]:
