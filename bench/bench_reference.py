@@ -57,6 +57,8 @@ DT = 1e-6
 RTOL, ATOL = 1e-10, 1e-12
 GOAL_SWEEP_S = 2e-3
 GOAL_EVENT_S = {"play-PL": 3e-6, "MSMA": 3e-6, "PI-30": 10e-6}
+#: the issue sets the 2 ms sweep goal for the PL generalized play and the MSMA model only
+SWEEP_GOAL_MODELS = ("play-PL", "MSMA")
 GOAL_DENSE_S = 1e-6
 
 
@@ -314,12 +316,14 @@ def print_sweep(name, rows, euler_steps, covered):
               f"{w['events_python']:9d} "
               f"{1e3 * w['python_s']:8.2f} {1e3 * w['lsoda_s']:8.1f} {w['turns_lsoda']:5d} {w['nfev_lsoda']:6d} "
               f"{w['euler_s']:9.3f}")
-    tot = {k: sum(w[k] for w in rows) for k in ("compiled_s", "kernel_s", "python_s", "lsoda_s", "euler_s", "events")}
+    tot = {k: sum(w[k] for w in rows)
+           for k in ("compiled_s", "kernel_s", "python_s", "lsoda_s", "euler_s", "events", "nfev")}
     ev = tot["events"]
     eul = "compiled kernel" if covered else ("Python loop" if covered is False else "?")
     print(f"sweep total: compiled {1e3 * tot['compiled_s']:.3f} ms ({1e3 * tot['kernel_s']:.3f} ms inside the "
           f"compiled loop, {1e3 * (tot['compiled_s'] - tot['kernel_s']):.3f} ms Python around it), {ev} events, "
-          f"{1e6 * tot['compiled_s'] / ev:.2f} us per event ({1e6 * tot['kernel_s'] / ev:.2f} us in the loop)")
+          f"{1e6 * tot['compiled_s'] / ev:.2f} us per event ({1e6 * tot['kernel_s'] / ev:.2f} us in the loop), "
+          f"{tot['nfev'] / ev:.2f} closed-form evaluations per event")
     print(f"  Python loop {tot['python_s']:.4f} s = {tot['python_s'] / tot['compiled_s']:.1f}x compiled "
           f"({sum(w['events_python'] for w in rows)} events)")
     print(f"  LSODA rtol {RTOL:g} {tot['lsoda_s']:.4f} s = {tot['lsoda_s'] / tot['compiled_s']:.1f}x compiled")
@@ -681,6 +685,8 @@ def main(argv=None) -> int:
     print("\n=== goals of issue #14 (this run) ===")
     goals = []
     for name, tot in totals.items():
+        if name not in SWEEP_GOAL_MODELS:
+            continue
         goals.append((f"Fig. 5 sweep {name}, compiled warm total <= {1e3 * GOAL_SWEEP_S:g} ms",
                       tot["compiled_s"], GOAL_SWEEP_S, f"{1e3 * tot['compiled_s']:.3f} ms"))
     for name, tot in totals.items():

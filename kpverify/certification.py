@@ -84,11 +84,33 @@ def attempt_proof(record: dict) -> dict:
                 "reason": f"the checker failed: {type(exc).__name__}: {exc}"}
 
 
+def contradicts(proof: dict, cert: Certificate) -> bool:
+    """Does the checker's enclosure of the exact violation exclude the float methods' violation (beyond their
+    error estimates)?  Then the float agreement certified an artefact of floating point (docs/proofs.md)."""
+    enc = proof.get("violation_enclosure")
+    if not enc:
+        return False
+    try:
+        lo, hi = float(enc[0]), float(enc[1])
+    except (TypeError, ValueError):
+        return False
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return False
+    floats = [(cert.violation_reference, cert.error_reference), (cert.violation_independent, cert.error_independent)]
+    return all(math.isfinite(v) and v - 10 * max(err, 0.0) > hi for v, err in floats)
+
+
 def with_proof(cert: Certificate, proof: dict | None) -> Certificate:
     """The certificate, certified by ``proof`` when it proved the violation (the float agreement stays the
     fallback, and is named as such when the proof is missing)."""
-    if not proof or proof.get("status") != "proved":
+    if not proof:
         return cert
     lo, hi = proof.get("violation_enclosure") or (None, None)
+    if proof.get("status") != "proved":
+        if cert.certified and contradicts(proof, cert):
+            return replace(cert, certified=False, basis="float agreement",
+                           detail=f"revoked: the ball-arithmetic enclosure of the exact violation, [{lo!r}, {hi!r}], "
+                                  "excludes what both float methods computed (a float artefact); " + cert.detail)
+        return cert
     detail = f"proved by ball arithmetic (violation in [{lo!r}, {hi!r}]); " + cert.detail
     return replace(cert, certified=True, basis="proof", detail=detail)

@@ -311,8 +311,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     a = p["audit"]
     a.add_argument("--profile", default=None, metavar="{quick,default,thorough}",
-                   help="search size per claim: quick (up to 300 cases, ~1 min on 2 workers), default (up to 1000 "
-                        "cases, a few minutes), thorough (up to 10000 cases, hours); default: default")
+                   help="search size per claim: quick (up to 500 cases, ~1 min on 2 workers), default (up to 2000 "
+                        "cases, a few minutes), thorough (up to 100000 cases, hours); default: default")
     a.add_argument("--claims", nargs="+", metavar="ID", default=None,
                    help="claim ids (all variants) or id.variant keys; default: every claim")
     a.add_argument("--claims-file", default=None, metavar="FILE.py",

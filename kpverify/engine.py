@@ -28,16 +28,20 @@ from .coverage import CoverageCounter
 from .dynamics import REFERENCE
 from .interrupts import check as check_interrupt
 from .jsonvalues import encode, encode_float
-from .work import WorkCapExceeded, WorkMeter
+from .work import CASE, DRAW, WorkCapExceeded, WorkMeter, charge
 
 #: Search size per claim for each audit profile (``kpverify audit --profile``): at most
-#: ``max_examples`` cases and about ``work_budget`` solver work units (``kpverify.work``; a unit is
-#: ~1 us of CPU on the calibration machine).  Both are counts, so a profile gives the same cases,
-#: verdicts and counterexamples on every machine, under any load and with any number of workers.
+#: ``max_examples`` cases and about ``work_budget`` work units (``kpverify.work``; a unit is ~1 us of
+#: CPU on the calibration machine; the solvers charge their work, the engine the Python of drawing and
+#: measuring a case).  ``max_examples`` is about what the budget buys the cheapest cases (~4,000 units
+#: each): it also paces Hypothesis's targeted phase (one hill-climbing pass at max_examples/2 below
+#: 1000, passes from the 200th case on of up to max_examples/8 above), so a far larger ceiling would
+#: spend most of a budget climbing.  Both are counts, so a profile gives the same cases, verdicts and
+#: counterexamples on every machine, under any load and with any number of workers.
 PROFILES = {
-    "quick": {"max_examples": 300, "work_budget": 2_000_000},
-    "default": {"max_examples": 1000, "work_budget": 5_000_000},
-    "thorough": {"max_examples": 10_000, "work_budget": 500_000_000},
+    "quick": {"max_examples": 500, "work_budget": 1_800_000},
+    "default": {"max_examples": 2000, "work_budget": 7_000_000},
+    "thorough": {"max_examples": 100_000, "work_budget": 500_000_000},
 }
 
 #: The largest share of a claim's work budget one case may spend (``run_claim``'s ``case_cap``).
@@ -115,17 +119,22 @@ class _OutOfBudget(BaseException):
     """Ends a search whose budget is spent (not an Exception: Hypothesis lets it through)."""
 
 
-def capped_cases(strategy, cap: float | None):
+def capped_cases(strategy, cap: float | None, draw_cost: float = 0.0):
     """``strategy`` whose every draw may spend at most ``cap`` work units: strategies that solve (periodic
     candidates found by Poincare iteration) would otherwise draw without any bound; a draw over the cap
-    is rejected (not a case)."""
-    if cap is None:
+    is rejected (not a case).  Every draw first charges ``draw_cost`` units (``work.DRAW``: the Python
+    cost of drawing, outside the cap)."""
+    if cap is None and not draw_cost:
         return strategy
     from hypothesis import reject
     from hypothesis import strategies as st
 
     @st.composite
     def draw_capped(draw):
+        if draw_cost:
+            charge(draw_cost)
+        if cap is None:
+            return draw(strategy)
         with WorkMeter(cap=cap):
             try:
                 return draw(strategy)
@@ -164,19 +173,24 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
     failures: list = []
     failing: dict = {}  # case key -> evaluation, for the cases that violated the claim
     certificates: dict = {}  # case key -> Certificate of a significant violation
-    proofs: dict = {}  # case key -> proof attempt (kpverify.proofs) of a case the float agreement did not certify
+    proofs: dict = {}  # case key -> proof attempt (kpverify.proofs) of a significant violation
     uncertified: list = []  # (case, evaluation, certificate) of significant violations not certified
 
     def certificate(case, ev=None):
         key = _case_key(case)
         if key not in certificates:
             cert = certify(claim, case)
-            if not cert.certified and ev is not None and prove:
-                # the float agreement fails (a stiff case: Euler's estimate too large): the proof may still hold
+            if ev is not None and prove:
+                # the proof certifies what the float agreement cannot (a stiff case: Euler's estimate too
+                # large), and revokes a float agreement its enclosure contradicts (an artefact of rounding):
+                # a shrink step is accepted only if it stays certified this way
                 proofs[key] = attempt_proof(counterexample_record(claim, case, ev, cert))
                 cert = with_proof(cert, proofs[key])
             certificates[key] = cert
         return certificates[key]
+
+    def proved(case) -> bool:
+        return (proofs.get(_case_key(case)) or {}).get("status") == "proved"
     start = time.perf_counter()
     meter = WorkMeter()
     if shrink_budget is None:
@@ -199,6 +213,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
             stats["out_of_budget"] = "work" if work_budget is not None and meter.units > work_budget else "time"
             raise _OutOfBudget()
         stats["evaluating"] = True
+        charge(CASE)  # the Python around the solvers (outside the per-case cap: it is not the case's own solve)
         with WorkMeter(cap=cap):
             ev = measure(claim, case, REFERENCE)
         stats["evaluating"] = False
@@ -232,7 +247,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
             failures.append((case, ev))
             raise _Violation(f"{claim.key}: lhs {ev.lhs!r} > rhs {ev.rhs!r}")
 
-    test = given(capped_cases(claim.cases(), cap))(probe)
+    test = given(capped_cases(claim.cases(), cap, DRAW))(probe)
     for case in explicit_cases:
         test = example(case)(test)
     test = settings(
@@ -276,6 +291,12 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
             certified_ones = [(c, e) for c, e in failures if certificate(c).certified]
             if certified_ones:
                 case, ev = max(certified_ones, key=lambda ce: ce[1].violation)
+                cert = certificate(case)
+        if not proved(case):
+            # a proof outweighs minimality: the smallest shrunk case the checker proved, if there is one
+            proven = [(c, e) for c, e in failures if proved(c)]
+            if proven:
+                case, ev = proven[-1]
                 cert = certificate(case)
         proof = proofs.get(_case_key(case))
         if proof is None and prove:

@@ -26,7 +26,9 @@ PAPER = "Kopfová & Ruderman, arXiv:2603.03891"
 COLUMNS = [
     ("claim", "the theorem, lemma or numerical statement of the paper (links to its page)"),
     ("variant", "*as-stated*: the paper's hypotheses as written; *repaired*: hypotheses amended so that the "
-                "conclusion can hold; *numerical-section*: the setting of the paper's Sect. 5"),
+                "conclusion can hold; *numerical-section*: the setting of the paper's Sect. 5; *strongest*: the "
+                "as-stated statement decided only on non-degenerate cases that violate every reading at once; "
+                "*reading-…*: one reading of an ambiguous term (docs/readings.md)"),
     ("verdict", "*refuted*: a certified counterexample was found; *holds*: no case of the search violated the "
                 "conclusion (evidence, not a proof); *inconclusive*: a violation that could not be certified, "
                 "or too few decided cases; *unfinished*: not run yet"),
@@ -74,6 +76,18 @@ class ReportEntry:
     notes: list = field(default_factory=list)
     seed: int | None = None
     warnings: dict = field(default_factory=dict)  # warning text -> count, raised while the claim ran
+    family: dict | None = None  # the model-family survey of a numerical-section claim (audit.json "family")
+    degeneracies: list = field(default_factory=list)  # the degenerate corners its counterexample sits in
+
+
+def family_words(family: dict) -> str:
+    """'model-dependent: fails on 28 of 31 models' -> the short form for a table cell."""
+    n, k = family.get("models_tested", 0), family.get("models_violating", 0)
+    if k == 0:
+        return f"holds on all {n} family models"
+    if k == n:
+        return f"fails on all {n} family models"
+    return f"model-dependent: fails on {k} of {n} family models"
 
 
 def _record(entry: ReportEntry, records: dict):
@@ -91,6 +105,8 @@ def _figures(record) -> tuple[str, str, str, str]:
 def _verdict_cell(entry: ReportEntry) -> str:
     r = entry.result
     text = f"**{r.verdict}**" if r.verdict == "refuted" else r.verdict
+    if entry.family:
+        text += f" (illustrative model); {family_words(entry.family)}"
     return text + (" (error)" if entry.error else "")
 
 
@@ -139,6 +155,14 @@ def claim_page(entry: ReportEntry, *, record: dict | None = None, label: str = "
     r, c = entry.result, entry.claim
     lines = [f"# {r.id} ({r.variant})", "", "[← the audit](../audit.md)", ""]
     lines.append(f"**Verdict: {r.verdict}** — {r.reason}" if r.reason else f"**Verdict: {r.verdict}**")
+    if entry.family:
+        f = entry.family
+        lines += ["", f"**Over the MSMA-like model family** (the paper's identified model is unpublished; "
+                      f"docs/claims/numerical_section.md): {f.get('verdict')}."
+                  + (f" Region: [PNG](../{f['figure']})." if f.get("figure") else "")]
+        for g in f.get("readings") or []:
+            if g.get("sentence") != f.get("sentence"):
+                lines.append(f"Also read as {g['sentence']} ({g.get('text', '')}): {g.get('verdict')}.")
     lines.append("")
     if c.get("paper_ref"):
         lines += [f"*Paper:* {c['paper_ref']}", ""]
@@ -216,8 +240,42 @@ def _where(label: str) -> str:
     return f"the folder that holds `{label}`; for the committed report `reports`, the repository root"
 
 
-def theorem_paragraphs(entries, records) -> list[str]:
-    """One paragraph per claim id: its paper reference and each variant's verdict, with links."""
+READING_VERDICT_WORDS = {"refuted": "**refuted**", "holds": "holds (no counterexample found)"}
+
+
+def readings_lines(table: dict, entries_by_key: dict) -> list[str]:
+    """A statement's readings: its strongest counterexample first, the table, the one-line conclusion."""
+    lines = []
+    strong = table.get("strongest")
+    if strong and strong in entries_by_key:
+        r = entries_by_key[strong].result
+        cx = (r.counterexample or {}).get("evaluation") or {}
+        avoids = ", ".join((cx.get("details") or {}).get("avoids") or [])
+        if r.verdict == "refuted":
+            lines += [f"Strongest counterexample: [{r.key}]({page_path(r.key)}) -- non-degenerate (avoids: "
+                      f"{avoids or '-'}) and a violation under every reading it lists; the as-stated claim's "
+                      "counterexample is the smallest exhibit.", ""]
+        else:
+            lines += [f"Strongest search: [{r.key}]({page_path(r.key)}) **{r.verdict}** after "
+                      f"{plural(r.cases, 'case')}: no non-degenerate counterexample that violates every reading "
+                      "at once was found.", ""]
+    lines += ["| term | reading | verdict | counterexample | decided by |", "|---|---|---|---|---|"]
+    for row in table.get("readings", []):
+        cx = row.get("counterexample")
+        link = f"[JSON]({cx})" if cx else "—"
+        lines.append(f"| {_md_escape_cell(row['term'])} | {_md_escape_cell(row['reading'])} | "
+                     f"{READING_VERDICT_WORDS.get(row['verdict'], row['verdict'])} | {link} | "
+                     f"{_md_escape_cell(row.get('basis') or '')} |")
+    lines += ["", f"Conclusion: {table.get('conclusion', '')}.", ""]
+    if table.get("figure"):
+        lines += [f"Where it fails over the model family (f/K against the model's reversal slope): "
+                  f"[PNG]({table['figure']}).", ""]
+    return lines
+
+
+def theorem_paragraphs(entries, records, readings=None) -> list[str]:
+    """One paragraph per claim id: its paper reference and each variant's verdict, with links; then its
+    readings table (``readings``: claim id -> table, from audit.json)."""
     groups: dict[str, list] = {}
     for e in entries:
         groups.setdefault(e.result.id, []).append(e)
@@ -233,8 +291,12 @@ def theorem_paragraphs(entries, records) -> list[str]:
             words = evidence_words(_record(e, records))
             if words:
                 bit += f" — {words}"
+            if r.verdict == "refuted" and e.degeneracies:
+                bit += " (a degenerate corner: " + ", ".join(e.degeneracies) + ")"
             parts.append(bit)
         lines += [f"**{cid}**" + (f" ({ref})" if ref else "") + ": " + "; ".join(parts) + ".", ""]
+        if readings and cid in readings:
+            lines += readings_lines(readings[cid], {e.result.key: e for e in group})
     return lines
 
 
@@ -281,7 +343,10 @@ def render_audit(entries, *, meta: dict) -> str:
         "",
         "## By theorem",
         "",
-        *theorem_paragraphs(entries, records),
+        "Each statement is decided once per reading of its ambiguous terms (docs/readings.md); a *strongest* "
+        "variant searches only non-degenerate cases that violate every reading at once.",
+        "",
+        *theorem_paragraphs(entries, records, meta.get("readings")),
         "## Replaying and viewing",
         "",
         "Each claim page ends with the commands for its counterexample: `kpverify replay FILE.json` re-solves it "

@@ -12,6 +12,7 @@ can say what the search saw.  Arguments are checked and errors name them.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -37,10 +38,42 @@ def _check_range(name_lo: str, lo: float, name_hi: str, hi: float) -> None:
         raise ParameterError(name_hi, f"a value >= {name_lo} ({lo})", hi)
 
 
-def floats_in(lo: float, hi: float) -> st.SearchStrategy[float]:
-    """Finite floats in [lo, hi], edges included (no NaN, no inf, no subnormals)."""
-    _check_range("lo", lo, "hi", hi)
+@functools.lru_cache(maxsize=4096)
+def _floats(lo: float, hi: float, lo_neg: bool, hi_neg: bool) -> st.SearchStrategy[float]:
+    # the sign bits are part of the key: st.floats(-0.0, x) draws -0.0, st.floats(0.0, x) does not
     return st.floats(lo, hi, allow_nan=False, allow_infinity=False, allow_subnormal=False)
+
+
+def floats_in(lo: float, hi: float) -> st.SearchStrategy[float]:
+    """Finite floats in [lo, hi], edges included (no NaN, no inf, no subnormals).
+
+    The strategy object is built once per (lo, hi) (strategies are immutable): a strategy drawn
+    inside a composite is otherwise rebuilt and re-validated by Hypothesis at every draw.
+    """
+    _check_range("lo", lo, "hi", hi)
+    lo, hi = float(lo), float(hi)
+    return _floats(lo, hi, math.copysign(1.0, lo) < 0, math.copysign(1.0, hi) < 0)
+
+
+@functools.lru_cache(maxsize=1024)
+def fixed_lists(elements: st.SearchStrategy, n: int) -> st.SearchStrategy[list]:
+    """``st.lists(elements, min_size=n, max_size=n)``, built once per (elements, n) (see ``floats_in``)."""
+    return st.lists(elements, min_size=n, max_size=n)
+
+
+_SAMPLED: dict = {}
+
+
+def sampled(options: tuple) -> st.SearchStrategy:
+    """``st.sampled_from(options)`` built once per tuple of options (see ``floats_in``); keyed by the
+    options' types and reprs, so 1, 1.0, True and 0.0, -0.0 stay apart."""
+    key = tuple((type(o), repr(o)) for o in options)
+    strategy = _SAMPLED.get(key)
+    if strategy is None:
+        if len(_SAMPLED) >= 1024:
+            _SAMPLED.clear()
+        strategy = _SAMPLED[key] = st.sampled_from(tuple(options))
+    return strategy
 
 
 def gains(lo: float = 1e-2, hi: float = 1e3) -> st.SearchStrategy[float]:
@@ -48,7 +81,11 @@ def gains(lo: float = 1e-2, hi: float = 1e3) -> st.SearchStrategy[float]:
     _check_range("lo", lo, "hi", hi)
     if not lo > 0:
         raise ParameterError("lo", "a gain > 0", lo)
+    return _gains(float(lo), float(hi))
 
+
+@functools.lru_cache(maxsize=256)
+def _gains(lo: float, hi: float) -> st.SearchStrategy[float]:
     def tag(k):
         cover(f"K:1e{int(math.floor(math.log10(k)))}")
         return k
@@ -58,6 +95,7 @@ def gains(lo: float = 1e-2, hi: float = 1e3) -> st.SearchStrategy[float]:
     return (st.sampled_from(paper) | base if paper else base).map(tag)
 
 
+@functools.lru_cache(maxsize=None)
 def slopes() -> st.SearchStrategy[float]:
     """Segment slopes: flat, shallow, ordinary and steep."""
     return st.one_of(
@@ -68,10 +106,15 @@ def slopes() -> st.SearchStrategy[float]:
     )
 
 
+@functools.lru_cache(maxsize=256)
+def _unique_lists(elements, n: int):
+    return st.lists(elements, min_size=n, max_size=n, unique=True)
+
+
 @st.composite
 def _knots(draw, n_min: int, n_max: int, x_lo: float, x_hi: float):
     n = draw(st.integers(n_min, n_max))
-    xs = draw(st.lists(floats_in(x_lo, x_hi), min_size=n, max_size=n, unique=True))
+    xs = draw(_unique_lists(floats_in(x_lo, x_hi), n))
     xs = sorted(round(x, 6) for x in xs)
     out = [xs[0]]
     for x in xs[1:]:
@@ -88,10 +131,10 @@ def pl_curves(draw, *, y0_lo: float = -2.0, y0_hi: float = 2.0, x_lo: float = -5
     """A non-decreasing piecewise-linear curve; ``extrapolation`` None draws both kinds."""
     _check_range("y0_lo", y0_lo, "y0_hi", y0_hi)
     x = draw(_knots(2, max_knots, x_lo, x_hi))
-    s = draw(st.lists(slopes(), min_size=x.size - 1, max_size=x.size - 1))
+    s = draw(fixed_lists(slopes(), x.size - 1))
     y0 = draw(floats_in(y0_lo, y0_hi))
     y = np.concatenate([[y0], y0 + np.cumsum(np.asarray(s) * np.diff(x))])
-    ext = extrapolation or draw(st.sampled_from(["constant", "linear"]))
+    ext = extrapolation or draw(sampled(("constant", "linear")))
     cover(f"curve:{'saturating' if ext == 'constant' else 'unbounded-or-linear'}")
     return PiecewiseLinear(x, y, extrapolation=ext)
 
@@ -112,15 +155,15 @@ def curve_pairs(draw, *, lower: float | None = None, upper: float | None = None,
         _check_range("lower", lower, "upper", upper)
     x = draw(_knots(2, max_knots, x_lo, x_hi))
     n = x.size
-    s = np.asarray(draw(st.lists(slopes(), min_size=n - 1, max_size=n - 1)))
+    s = np.asarray(draw(fixed_lists(slopes(), n - 1)))
     y_r = np.concatenate([[0.0], np.cumsum(s * np.diff(x))])
-    gap_kind = draw(st.sampled_from(["none", "some", "positive"])) if touching is None else (
+    gap_kind = draw(sampled(("none", "some", "positive"))) if touching is None else (
         "some" if touching else "positive")
     if gap_kind == "none":
         gaps = np.zeros(n)
         cover("pair:gamma_r=gamma_l")
     else:
-        gaps = np.asarray(draw(st.lists(floats_in(0.0, 2.0), min_size=n, max_size=n)))
+        gaps = np.asarray(draw(fixed_lists(floats_in(0.0, 2.0), n)))
         if gap_kind == "some":
             gaps[draw(st.integers(0, n - 1))] = 0.0
             cover("pair:touching")
@@ -140,7 +183,7 @@ def curve_pairs(draw, *, lower: float | None = None, upper: float | None = None,
     else:
         base = draw(floats_in(-2.0, 2.0))
     y_r, y_l = y_r + base, y_l + base
-    ext = "constant" if bounded else (extrapolation or draw(st.sampled_from(["constant", "linear"])))
+    ext = "constant" if bounded else (extrapolation or draw(sampled(("constant", "linear"))))
     if ext == "linear":
         sl = draw(slopes())
         sr = draw(slopes())
@@ -156,9 +199,21 @@ def curve_pairs(draw, *, lower: float | None = None, upper: float | None = None,
     return PiecewiseLinear(x, y_l, extrapolation=ext), PiecewiseLinear(x, y_r, extrapolation=ext)
 
 
+_PLAYS: dict = {}
+
+
 def generalized_plays(**kw) -> st.SearchStrategy[GeneralizedPlay]:
-    """Generalized plays with piecewise-linear curves (see ``curve_pairs`` for the options)."""
-    return curve_pairs(**kw).map(lambda p: GeneralizedPlay(left=p[0], right=p[1]))
+    """Generalized plays with piecewise-linear curves (see ``curve_pairs`` for the options).
+
+    Built once per set of options (keyed by the options' types and reprs; see ``floats_in``).
+    """
+    key = tuple(sorted((k, type(v), repr(v)) for k, v in kw.items()))
+    strategy = _PLAYS.get(key)
+    if strategy is None:
+        if len(_PLAYS) >= 1024:
+            _PLAYS.clear()
+        strategy = _PLAYS[key] = curve_pairs(**kw).map(lambda p: GeneralizedPlay(left=p[0], right=p[1]))
+    return strategy
 
 
 @st.composite
@@ -175,18 +230,18 @@ def smooth_plays(draw, lower: float = 0.0, upper: float = 3.0):
 @st.composite
 def numerical_section_operators(draw):
     """The vector-memory models of the numerical section: the MSMA-like model, PI and KP operators."""
-    kind = draw(st.sampled_from(["msma", "msma-perturbed", "prandtl-ishlinskii", "kp"]))
+    kind = draw(sampled(("msma", "msma-perturbed", "prandtl-ishlinskii", "kp")))
     cover(f"operator:{kind}")
     if kind == "msma":
         return MSMAModel()
     if kind == "msma-perturbed":
-        widths = draw(st.lists(floats_in(0.2, 2.0), min_size=3, max_size=3))
-        slopes_ = draw(st.lists(floats_in(0.2, 1.0), min_size=3, max_size=3))
+        widths = draw(fixed_lists(floats_in(0.2, 2.0), 3))
+        slopes_ = draw(fixed_lists(floats_in(0.2, 1.0), 3))
         return MSMAModel(widths=widths, slopes=slopes_)
     if kind == "prandtl-ishlinskii":
         m = draw(st.integers(1, 3))
-        widths = draw(st.lists(floats_in(0.1, 2.0), min_size=m, max_size=m))
-        weights = draw(st.lists(floats_in(0.1, 1.0), min_size=m, max_size=m))
+        widths = draw(fixed_lists(floats_in(0.1, 2.0), m))
+        weights = draw(fixed_lists(floats_in(0.1, 1.0), m))
         sat = draw(st.booleans())
         return PrandtlIshlinskii(widths, weights, saturations=[(0.0, 1.0)] * m if sat else None)
     n = draw(st.integers(2, 3))
@@ -209,7 +264,7 @@ def _pick(draw, lo: float, hi: float, prefix: str) -> float:
     if lo == hi:
         cover(f"state:{prefix}on-both-curves")
         return lo
-    where = draw(st.sampled_from(["right", "left", "interior"]))
+    where = draw(sampled(("right", "left", "interior")))
     cover(f"state:{prefix}on-gamma_{'r' if where == 'right' else 'l'}" if where != "interior" else f"state:{prefix}interior")
     if where == "right":
         return lo
@@ -256,9 +311,9 @@ def pl_signals(draw, lo: float, hi: float, t_max: float = 5.0, max_knots: int = 
     """Piecewise-linear inputs with values in [lo, hi], constant after the last knot (convergent)."""
     _check_range("lo", lo, "hi", hi)
     n = draw(st.integers(2, max_knots))
-    ts = sorted(set(round(x, 6) for x in draw(st.lists(floats_in(1e-3, t_max), min_size=n - 1, max_size=n - 1))))
+    ts = sorted(set(round(x, 6) for x in draw(fixed_lists(floats_in(1e-3, t_max), n - 1))))
     t = np.concatenate([[0.0], ts])
-    v = np.asarray(draw(st.lists(floats_in(lo, hi), min_size=t.size, max_size=t.size)))
+    v = np.asarray(draw(fixed_lists(floats_in(lo, hi), t.size)))
     cover("signal:piecewise-linear-eventually-constant")
     return PiecewiseLinearSignal(t, v)
 
@@ -269,9 +324,9 @@ def triangle_waves(draw, lo: float, hi: float, period_lo: float = 0.1, period_hi
     _check_range("lo", lo, "hi", hi)
     T = 10.0 ** draw(floats_in(math.log10(period_lo), math.log10(period_hi)))
     k = draw(st.integers(1, 3))
-    inner = sorted(set(draw(st.lists(floats_in(0.05, 0.95), min_size=k, max_size=k))))
+    inner = sorted(set(draw(fixed_lists(floats_in(0.05, 0.95), k))))
     t = np.unique(np.concatenate([[0.0], np.asarray(inner) * T, [T]]))
-    v = np.asarray(draw(st.lists(floats_in(lo, hi), min_size=t.size - 1, max_size=t.size - 1)))
+    v = np.asarray(draw(fixed_lists(floats_in(lo, hi), t.size - 1)))
     v = np.concatenate([v, [v[0]]])
     cover("signal:triangle-periodic")
     return PiecewiseLinearSignal(t, v, period=T)
@@ -283,7 +338,7 @@ def bursts(draw, limit_lo: float, limit_hi: float):
     _check_range("limit_lo", limit_lo, "limit_hi", limit_hi)
     a1 = draw(floats_in(limit_lo, limit_hi))
     cover("signal:fig4-burst")
-    return SaturatingBurst(a1, draw(floats_in(0.0, 0.2)), draw(st.sampled_from([1.0, 2.0, 4.0])),
+    return SaturatingBurst(a1, draw(floats_in(0.0, 0.2)), draw(sampled((1.0, 2.0, 4.0))),
                            draw(floats_in(0.05, 1.0)), draw(floats_in(0.05, 0.3)), draw(floats_in(0.0, 1.0)),
                            draw(floats_in(1.0, 100.0)))
 
@@ -296,7 +351,7 @@ def signals(lo: float, hi: float) -> st.SearchStrategy:
 @st.composite
 def vector_states(draw, op, u0: float):
     """Vector memory states: per element (``admissible_states``) or every element on gamma_r / gamma_l."""
-    kind = draw(st.sampled_from(["mixed", "all-right", "all-left"]))
+    kind = draw(sampled(("mixed", "all-right", "all-left")))
     cover(f"state:vector-{kind}")
     if kind == "mixed":
         return draw(admissible_states(op, u0))

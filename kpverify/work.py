@@ -6,7 +6,11 @@ machine's load; the engine budgets *work units* instead, charged by the solvers 
 bench/bench_solvers.py measures the costs): 0.5 per closed-form evaluation of the compiled reference
 solver (``Solution.nfev``), 20 per evaluation of its Python loop (smooth or callable kinds), 0.15
 per dense-output point of a compiled solution (6 for the Python loop's), and 0.1 per step of the
-compiled forward Euler.  The count is exact and the same on every machine and in every process.
+compiled forward Euler.  The engine also charges the Python work around the solvers, which no
+solver counts: ``DRAW`` per case Hypothesis draws (its own engine and the strategy's Python, rejected
+draws included) and ``CASE`` per case the claim measures (the measurement's Python and the engine's
+bookkeeping), so that a budget stands for CPU time also for claims that solve little or nothing.
+The count is exact and the same on every machine and in every process.
 """
 
 from __future__ import annotations
@@ -19,6 +23,11 @@ PYTHON_EVAL = 20.0
 DENSE_POINT = 0.15
 PYTHON_DENSE_POINT = 6.0
 EULER_STEP = 0.1
+#: per draw of a case: Hypothesis's engine and the strategy's Python (3-4 ms for the operator and
+#: numerical-section claims' draws of 20-60 choices, 2026-12)
+DRAW = 3000.0
+#: per measured case: the claim's Python around the solvers and the engine's bookkeeping (0.3-2 ms)
+CASE = 1000.0
 
 _ACTIVE: contextvars.ContextVar["WorkMeter | None"] = contextvars.ContextVar("kpverify_work", default=None)
 

@@ -282,7 +282,7 @@ def test_help_texts_without_internals(capsys):
     joined = "\n".join(texts.values())
     assert "PROFILES" not in joined and "engine." not in joined
     flat = " ".join(texts["audit"].split())
-    assert "quick (up to 300 cases, ~1 min on 2 workers" in flat and "a few minutes" in flat and "hours" in flat
+    assert "quick (up to 500 cases, ~1 min on 2 workers" in flat and "a few minutes" in flat and "hours" in flat
     for cmd, folder in (("audit", "reports"), ("sweep", "reports/sweep"), ("figures", "reports/figures")):
         flat = " ".join(texts[cmd].split())
         assert f"kpverify-out/{cmd}, which git ignores; --out {folder} overwrites the committed" in flat, cmd

@@ -669,3 +669,70 @@ def test_no_spurious_rest_after_a_slow_turn():
     fast, slow = run_loops(op, r, K, u0, None, t_end)
     assert [e.t for e in slow.events if e.kind == "rest"] == []
     assert [e.t for e in fast.events if e.kind == "rest"] == []
+
+
+# ---------------------------------------------------------------------------------------------
+# 4. the compiled loop's own bookkeeping (issue #14, speed): e from the kernel, memoised initial
+#    states, reference-count-free array views, each bracket end evaluated once
+# ---------------------------------------------------------------------------------------------
+E_SIGNALS = {
+    "sine": Sine.paper_fig5(1.0),
+    "sum": Sum([Sine(0.3, 0.8, 7.0, 0.4), Constant(0.2), Step(0.5, 0.7, 0.3, -0.2)]),
+    "periodic pl": PiecewiseLinearSignal([0.0, 0.3, 0.7, 1.0], [0.0, 1.4, -0.6, 0.0], period=1.0),
+    "held pl": PiecewiseLinearSignal([0.0, 0.4, 1.1], [0.2, 1.5, -0.9]),
+    "jump": Step(1.2, 0.5, 0.0, -0.3),
+    "ramp": Step(1.2, 0.5, 0.2, -0.3),
+}
+
+
+@pytest.mark.parametrize("name", list(E_SIGNALS))
+def test_compiled_e_is_r_minus_w(name):
+    """The kernel's e at the solver's points is bit for bit r(t) - w with r vectorised (Solution.e)."""
+    r = E_SIGNALS[name]
+    sol = solve(MSMAModel(), r, K=10.0, u0=0.0, t_end=2.5)
+    assert isinstance(sol.events, EventList), "the compiled loop was not used"
+    np.testing.assert_array_equal(sol.e, r(sol.t) - sol.w)
+    assert sol.t[0] == 0.0 and sol.t[-1] == 2.5 and sol.t.shape == sol.u.shape == sol.w.shape == sol.e.shape
+
+
+def _same_solution(a, b):
+    for name in ("t", "u", "w", "e"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+    np.testing.assert_array_equal(a.events.table, b.events.table)
+    np.testing.assert_array_equal(np.atleast_1d(a.final_state), np.atleast_1d(b.final_state))
+    assert a.error_estimate == b.error_estimate and a.nfev == b.nfev
+    grid = np.linspace(0.0, a.t_end, 257)
+    for x, y in zip(a.at(grid), b.at(grid)):
+        np.testing.assert_array_equal(x, y)
+
+
+@pytest.mark.parametrize("op", [MSMAModel(), Play(0.4)], ids=["msma", "play"])
+def test_repeated_compiled_solves_share_nothing(op):
+    """The memoised initial state and the kernel's scratch arrays leak nothing between solves: a solve after
+    its predecessor's arrays were overwritten equals one on fresh objects and one with the state given."""
+    from kpverify.operators.serialization import operator_from_dict
+
+    r, kw = Sine(0.4, 1.3, 9.0, 0.3), dict(K=50.0, u0=0.2, t_end=1.5)
+    first = solve(op, r, **kw)
+    for arr in (first.t, first.u, first.w, first.e, first.events.table):
+        arr[:] = -7.0
+    if isinstance(first.final_state, np.ndarray):
+        first.final_state[:] = 99.0
+    again = solve(op, r, **kw)
+    fresh = solve(operator_from_dict(op.to_dict()), Sine(0.4, 1.3, 9.0, 0.3), **kw)
+    given_state = solve(op, r, w0=op.initial_state(0.2, None), **kw)
+    _same_solution(again, fresh)
+    _same_solution(again, given_state)
+    other = solve(op, r, K=50.0, u0=-0.2, t_end=1.5)  # another u0: another memo entry
+    assert other.u[0] == -0.2 and not np.array_equal(other.u[:3], again.u[:3])
+
+
+def test_fig5_evaluations_per_event():
+    """Bracket ends and Brent's roots are evaluated once (u and g passed on): the paper's Fig. 5 sweep for the
+    MSMA-like model takes at most 7.5 closed-form evaluations an event (9.0 when ends were re-evaluated)."""
+    op, nfev, events = MSMAModel(), 0, 0
+    for hz in (0.01, 0.1, 1.0, 10.0):
+        for K in (10.0, 50.0):
+            sol = solve(op, Sine.paper_fig5(hz), K=K, u0=0.0, t_end=5.0 / hz)
+            nfev, events = nfev + sol.nfev, events + len(sol.events)
+    assert events > 300 and nfev / events <= 7.5, (nfev, events)

@@ -24,15 +24,15 @@ EXPECTED = {
     "constant-input-limit.numerical-section": ("proved", ""),
     "constant-input-stability.as-stated": ("proved", ""),
     "convergent-input-limit.as-stated": ("proved", ""),
-    "convergent-input-limit.numerical-section": ("unsupported", "signal kind 'saturating_burst'"),
+    "convergent-input-limit.numerical-section": ("proved", ""),
     "convergent-input-proof-interval.as-stated": ("proved", ""),
     "fig5-below-amplitude.numerical-section": ("proved", ""),
-    "fig5-monotone-in-frequency.numerical-section": ("not-proved", "orbit2: no periodic state proved"),
-    "fig5-monotone-in-gain.numerical-section": ("not-proved", "orbit1: no periodic state proved"),
+    "fig5-monotone-in-frequency.numerical-section": ("proved", ""),
+    "fig5-monotone-in-gain.numerical-section": ("proved", ""),
     "monotonicity-step.as-stated": ("proved", ""),
     "periodic-all-solutions.as-stated": ("proved", ""),
-    "periodic-all-solutions.repaired": ("not-proved", "x_p: no periodic state proved"),
-    "periodic-all-solutions.numerical-section": ("not-proved", "x_p: no periodic state proved"),
+    "periodic-all-solutions.repaired": ("proved", ""),
+    "periodic-all-solutions.numerical-section": ("proved", ""),
     "periodic-contraction.as-stated": ("proved", ""),
     "periodic-contraction.numerical-section": ("proved", ""),
     "periodic-existence.as-stated": ("proved", ""),
@@ -41,9 +41,17 @@ EXPECTED = {
     "periodic-uniqueness.as-stated": ("proved", ""),
     "periodic-uniqueness.repaired": ("proved", ""),
     "poincare-nonexpansive.as-stated": ("proved", ""),
+    # the readings' variants (docs/readings.md): non-degenerate, every reading at once
+    **{f"{cid}.strongest": ("proved", "") for cid in (
+        "boundedness", "constant-input-limit", "constant-input-stability", "periodic-existence",
+        "periodic-all-solutions", "periodic-uniqueness", "periodic-stability", "periodic-lyapunov-stability",
+        "periodic-contraction", "monotonicity-step", "poincare-nonexpansive")},
+    "constant-input-limit.reading-interval": ("proved", ""),
 }
-SLOW = {"fig5-monotone-in-frequency.numerical-section", "fig5-monotone-in-gain.numerical-section",
-        "periodic-all-solutions.repaired"}
+
+
+#: claims whose quantity is a sup over time of a deviation (two solutions compared along the trajectory)
+SUP_OVER_TIME = ("periodic-contraction", "periodic-stability", "periodic-lyapunov-stability", "monotonicity-step")
 
 
 def load(name):
@@ -71,17 +79,14 @@ def _check(name):
         if math.isinf(stored):
             assert lo == math.inf
         else:  # the stored float violation lies in (or just above, for a sup) the enclosure
-            assert lo <= stored * (1 + 1e-6) + 1e-9 and stored <= hi * (1 + 1e-6) + 1e-9 + 1e-3 * stored
+            # a sup over time is bounded from below by both: the checker evaluates it at the exact events of
+            # both solutions as well as the grid, so its bound may exceed the float's sampled one a little
+            slack = 1e-2 if data["claim"] in SUP_OVER_TIME else 1e-6
+            assert lo <= stored * (1 + slack) + 1e-9 and stored <= hi * (1 + 1e-6) + 1e-9 + 1e-3 * stored
 
 
-@pytest.mark.parametrize("name", sorted(set(EXPECTED) - SLOW))
+@pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_committed_counterexample(name):
-    _check(name)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(SLOW))
-def test_committed_counterexample_slow(name):
     _check(name)
 
 
@@ -111,6 +116,9 @@ def tampered(name, path, value):
     ("boundedness.as-stated", ["operator", "left", "y"], [1.0, 1.0]),  # w may reach r: no drift left
     ("periodic-contraction.as-stated", ["second", "w0"], 0.0),
     ("periodic-lyapunov-stability.as-stated", ["K"], 0.1),  # small K: the deviation stays below the bound
+    # x = x_p: the exact periodic u_p next to the file's x_p drifts from x by rounding (2e-16): never proved
+    ("periodic-stability.as-stated", ["second"], SAME),
+    ("periodic-lyapunov-stability.as-stated", ["second"], SAME),
 ])
 def test_tampered_file_is_not_proved(name, path, value):
     res = prove_counterexample(tampered(name, path, value))
@@ -237,7 +245,7 @@ def test_containment_frozen_memory(seed):
 # --------------------------------------------------------------------------- the command
 
 
-def test_prove_command_exit_codes(capsys):
+def test_prove_command_exit_codes(capsys, tmp_path):
     assert main(["prove", str(CX / "monotonicity-step.as-stated.json")]) == 0
     out = capsys.readouterr().out
     lo, hi = (float(x) for x in out.split("violation enclosure: [")[1].split("]")[0].split(","))
@@ -245,9 +253,14 @@ def test_prove_command_exit_codes(capsys):
     # the enclosure is tight and agrees with the float evaluation to its rounding
     assert 0 < hi - lo <= 1e-12 * abs(violation) and abs(0.5 * (lo + hi) - violation) <= 1e-12 * abs(violation)
     assert "proved" in out
-    assert main(["prove", str(CX / "convergent-input-limit.numerical-section.json"), "--precision", "64"]) == 1
+    d = load("periodic-all-solutions.repaired")  # tanh curves: inside the claim's hypotheses, no exact branches
+    d["case"]["operator"] = {"kind": "generalized_play",
+                             "left": {"kind": "tanh", "lower": -3.0, "upper": 3.0, "center": -1.0, "width": 1.0},
+                             "right": {"kind": "tanh", "lower": -3.0, "upper": 3.0, "center": 1.0, "width": 1.0}}
+    (tmp_path / "cx.json").write_text(json.dumps(d))
+    assert main(["prove", str(tmp_path / "cx.json"), "--precision", "64"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "unsupported" in err[0] and "saturating_burst" in err[0]
+    assert len(err) == 1 and "unsupported" in err[0] and "TanhCurve" in err[0]
 
 
 def _replay_cli_cases():
@@ -270,3 +283,109 @@ def test_prove_bad_input_one_line_exit_2(case, tmp_path, capsys):
 def test_prove_bad_precision(bits, capsys):
     assert main(["prove", str(CX / "boundedness.as-stated.json"), "--precision", bits]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+# --------------------------------------------------------------------------- periodic states (periodic.py)
+
+
+@pytest.mark.parametrize("name", ["periodic-all-solutions.repaired", "periodic-all-solutions.numerical-section"])
+def test_poincare_derivative_matches_finite_differences(name):
+    """jacobian() (the derivative the Krawczyk test rests on) against central differences of point runs."""
+    from flint import ctx
+
+    from kpverify.proofs.checker import read_counterexample
+    from kpverify.proofs.obligations import Setting
+    from kpverify.proofs.periodic import jacobian
+
+    record, _, case = read_counterexample(load(name))
+    det = record["evaluation"]["details"]
+    u0, w0 = det["state"][0], (det["state"][1] if isinstance(det["state"][1], list) else [det["state"][1]])
+    saved, ctx.prec = ctx.prec, 192
+    try:
+        st = Setting(case)
+        T = st.period() * det["order"]
+        spec = lambda u, w: [("w", arb(w))]
+        run = lambda u, w: st.flow(arb(u), spec(u, w), T)
+        J = jacobian(run(u0, w0[0]), spec(u0, w0[0]), [0], arb(u0))
+        h = 1e-9
+        for col, (du, dw) in enumerate([(h, 0.0), (0.0, h)]):
+            hi, lo = run(u0 + du, w0[0] + dw), run(u0 - du, w0[0] - dw)
+            fd = [(hi.u - lo.u) / (2 * h), (hi.modes[0][1] - lo.modes[0][1]) / (2 * h)]
+            for row in range(2):
+                exact = float(J[row][col].mid())
+                assert abs(float(fd[row].mid()) - exact) <= 1e-5 * max(1.0, abs(exact)), (row, col, fd[row], exact)
+    finally:
+        ctx.prec = saved
+
+
+def test_krawczyk_rejects_a_state_far_from_any_periodic_one():
+    """A stored state far off the 3T-periodic orbit: Newton would settle on another periodic state (here one
+    with |P(x) - x| = 1.9), which is not the file's: the checker proves a periodic state only within 1e-6."""
+    d = copy.deepcopy(load("periodic-all-solutions.repaired"))
+    d["evaluation"]["details"]["state"] = [2.5, 30.0]  # free (gamma_r < w < gamma_l at u = 2.5), far off
+    res = prove_counterexample(d)
+    assert res.status == "not-proved", res.steps
+
+
+def test_frozen_orbit_is_exactly_periodic_vector_memory():
+    """The MSMA orbit of fig5 (f = 5 Hz): H = mean r exactly and the run returns to its start."""
+    from kpverify.proofs.checker import read_counterexample
+    from kpverify.proofs.obligations import Setting
+    from kpverify.proofs.periodic import frozen_orbit
+
+    from kpverify.proofs.balls import precision
+
+    record, _, case = read_counterexample(load("fig5-monotone-in-frequency.numerical-section"))
+    o = record["evaluation"]["details"]["orbit2"]
+    with precision(128):
+        _frozen_orbit_checks(Setting(case.partner), o, frozen_orbit)
+
+
+def _frozen_orbit_checks(st, o, frozen_orbit):
+    steps = []
+    u, spec = frozen_orbit(st, o["u"], o["state"], 1, steps, "orbit2")
+    assert abs(float(u.mid()) - o["u"]) <= 1e-8 and steps
+    H = st.op.offset + sum((c * w for c, (_, w) in zip(st.op.c, spec)), arb(0))
+    assert H.overlaps(st.sig.mean()) and H.rad() < 1e-30
+    fl = st.flow(u, spec, st.period() * 3)  # three periods: still no play event, u back at u0
+    assert all(k == "turn" for k, _ in fl.events) and fl.u.overlaps(u) and fl.u.rad() < 1e-20
+    # moved onto the activation point of element 2 (the stored orbit touches it): no frozen orbit is claimed
+    # there without the shift, and the shifted one keeps a margin
+    assert float(u.mid()) < o["u"]
+
+
+# --------------------------------------------------------------------------- the Fig. 4 burst
+
+
+def test_burst_enclosure_contains_the_reference_solution():
+    """The burst's rigorous integrals (acb.integral) in the flow: the float reference inside at every event
+    and at 200 random times, and the monotone tail proved from t1 on."""
+    from kpverify.proofs.balls import precision
+    from kpverify.proofs.checker import read_counterexample
+    from kpverify.proofs.obligations import Setting
+
+    _, _, case = read_counterexample(load("convergent-input-limit.numerical-section"))
+    sol = case.solve(0)
+    rng = random.Random(4)
+    with precision(128):
+        st = Setting(case)
+        t1, R = st.sig.limit_tail()
+        assert float(R.mid()) == 2.0 and 0.5 < float(t1.mid()) < 2.0
+        fl = st.flow(arb(0.0), st.spec(None), t1)
+        times = [t for _, t in fl.events] + [arb(rng.uniform(0, float(t1.mid()))) for _ in range(200)]
+        for t in times:
+            enc = fl.at(t)["u"]
+            u = float(sol.at(float(t.mid()))[0].ravel()[0])
+            assert abs(u - float(enc.mid())) <= float(enc.rad()) + sol.error_estimate, (t, u, enc)
+
+
+def test_burst_tail_is_refused_when_not_monotone():
+    """a1 < 0 (r decreasing to a1 < 0 is not the proved case) or a burst summed with a sine: no tail proof."""
+    from kpverify.proofs.balls import precision
+    from kpverify.proofs.signals import BallSignal
+    from kpverify.signals.saturating_burst import SaturatingBurst
+
+    with precision(128):
+        assert BallSignal(SaturatingBurst(-2.0, 0.1, 4.0, 0.2, 0.1, 0.3, 100.0)).limit_tail() is None
+        big = BallSignal(SaturatingBurst(2.0, 50.0, 4.0, 0.2, 0.1, 0.3, 100.0)).limit_tail()
+        assert big is not None and float(big[0].mid()) > 0.7  # a bigger burst: the tail starts later

@@ -107,6 +107,26 @@ class _Report:
         self.started_utc = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
         self.start = time.perf_counter()
         self.earlier_seconds = 0.0  # wall time of the interrupted run(s) this one resumes
+        self.family: dict = {}  # claim key -> its model-family survey (after the claims have run)
+
+    def survey_families(self, progress=None) -> None:
+        """The numerical-section claims' verdicts over the model family, and the region PNGs (in one process:
+        the steady states are shared between the sentences)."""
+        from ..figures.model_family import draw_model_family_region
+
+        for c in self.claims:
+            if not hasattr(c, "family_survey"):
+                continue
+            if progress is not None:
+                progress.message(f"  surveying {c.id} over the model family")
+            fields = c.family_survey()
+            if c.id.startswith("fig5-"):
+                from ..claims.numerical_section.family import survey
+
+                rel = f"family/{c.id}.png"
+                draw_model_family_region(survey(c.id), self.out / rel)
+                fields = dict(fields, figure=rel)
+            self.family[c.key] = fields
 
     def add(self, claim, fin: Finished) -> None:
         if fin.replay_command is None and fin.run.result.counterexample and fin.files.get("json"):
@@ -126,7 +146,8 @@ class _Report:
                 continue
             out.append(ReportEntry(fin.run.result, c.describe(), files=fin.files, replay_command=fin.replay_command,
                                    error=fin.run.error, notes=fin.notes, seed=claim_seed(self.seed, c.key),
-                                   warnings=fin.run.warnings))
+                                   warnings=fin.run.warnings, family=self.family.get(c.key),
+                                   degeneracies=list((fin.entry or {}).get("degeneracies") or [])))
         return out
 
     def write(self, *, interrupted: str | None = None) -> tuple[dict, list, dict]:
@@ -137,7 +158,8 @@ class _Report:
                   "claims_cpu_seconds": round(cpu, 3)}
         run = dict(self.run, interrupted=interrupted)
         doc = build_doc(self.claims, self.finished, profile=self.profile, settings=self.settings, seed=self.seed,
-                        claims_file=self.claims_file, run=run, timing=timing, version=self.version)
+                        claims_file=self.claims_file, run=run, timing=timing, version=self.version,
+                        family=self.family)
         entries = self.entries()
         records = {k: encode(f.run.result.counterexample) for k, f in self.finished.items()
                    if f.run.result.counterexample}
@@ -145,7 +167,7 @@ class _Report:
                 "seed": self.seed, "elapsed_seconds": elapsed + self.earlier_seconds,
                 "workers": self.run.get("workers", 1), "records": records, "status": doc["status"],
                 "interrupted": interrupted, "claims_file": self.claims_file, "out_label": self.label,
-                "environment": describe(doc["environment"])}
+                "environment": describe(doc["environment"]), "readings": doc["readings"]}
         pages = render_report(entries, meta=meta)
         for rel_path, text in pages.items():
             if rel_path != "audit.md":
@@ -153,6 +175,57 @@ class _Report:
         paths = {"md": write_text_atomic(self.out / "audit.md", pages["audit.md"]),
                  "json": write_json_atomic(self.out / "audit.json", doc)}
         return doc, entries, paths
+
+
+class _BackgroundSurvey:
+    """``_Report.survey_families`` in a forked process while the claims run on local workers (the parent only
+    waits on them); ``join`` puts its result into the report, or runs the survey here if the child failed."""
+
+    def __init__(self, report: _Report):
+        import multiprocessing
+
+        self.report = report
+        ctx = multiprocessing.get_context("fork")
+        self.recv, send = ctx.Pipe(duplex=False)
+        self.proc = ctx.Process(target=self._child, args=(report, send), daemon=True)
+        self.proc.start()
+        send.close()
+
+    @staticmethod
+    def _child(report: _Report, send) -> None:
+        try:
+            report.survey_families()
+            send.send(("ok", report.family))
+        except BaseException as exc:  # noqa: BLE001 - the parent runs the survey again and reports the error
+            send.send(("error", f"{type(exc).__name__}: {exc}"))
+        finally:
+            send.close()
+
+    def join(self, progress=None) -> None:
+        try:
+            status, data = self.recv.recv()
+        except EOFError:
+            status, data = "error", "the survey process ended without a result"
+        self.proc.join()
+        if status == "ok":
+            self.report.family = data
+        else:
+            if progress is not None:
+                progress.message(f"  the background model-family survey failed ({data}); running it here")
+            self.report.survey_families(progress)
+
+    def stop(self) -> None:
+        if self.proc.is_alive():
+            self.proc.terminate()
+        self.proc.join()
+
+
+def _surveys_in_background(claims, workers: int, scheduler, executor: str) -> bool:
+    """Overlap the family survey with the claims: local worker processes, fork available, a claim to survey."""
+    import multiprocessing
+
+    return (scheduler is None and workers > 1 and executor in ("auto", "processes")
+            and "fork" in multiprocessing.get_all_start_methods() and any(hasattr(c, "family_survey") for c in claims))
 
 
 def _interruption(exc: BaseException) -> str:
@@ -209,10 +282,13 @@ def run_audit(claims, *, profile: str = "default", seed: int = 0, out="kpverify-
         report.add(by_key[key], Finished(run, files, notes, cmd))
         report.write()
 
+    background = _BackgroundSurvey(report) if _surveys_in_background(claims, workers, scheduler, executor) else None
     try:
         run_claims(pending, settings, seed, workers=workers, scheduler=scheduler, executor=executor,
                    progress=progress, on_result=on_result)
     except BaseException as exc:
+        if background is not None:
+            background.stop()
         if progress is not None:
             progress.close()
         if previous and isinstance(exc, KpverifyError) and not (set(report.finished) - resumed):
@@ -221,6 +297,10 @@ def run_audit(claims, *, profile: str = "default", seed: int = 0, out="kpverify-
         else:
             report.write(interrupted=_interruption(exc))
         raise
+    if background is not None:
+        background.join(progress)
+    else:
+        report.survey_families(progress)
     if progress is not None:
         progress.close()
     doc, entries, paths = report.write()

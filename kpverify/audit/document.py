@@ -56,6 +56,25 @@ class Finished:
     entry: dict | None = None
 
 
+def counterexample_degeneracies(claim, record) -> list:
+    """The degenerate corners (``claims.readings.DEGENERACIES``) a counterexample sits in, among those its
+    statement's strongest variant avoids; [] without a counterexample or a strongest variant."""
+    if not record:
+        return []
+    from ..cases import case_from_dict
+    from ..claims import CLAIMS
+    from ..claims.readings import degeneracies
+
+    strong = CLAIMS.get(f"{claim.id}.strongest")
+    if strong is None or getattr(claim, "variant", "") == "strongest":
+        return []
+    try:
+        case = case_from_dict(encode(record)["case"])
+        return degeneracies(case, strong.avoid) if hasattr(case, "build") and hasattr(case, "initial") else []
+    except Exception:  # noqa: BLE001 - a case this cannot classify is reported without the words
+        return []
+
+
 def claim_entry(run: ClaimRun, claim, *, seed: int, files: dict, notes: list) -> dict:
     """One element of audit.json's ``claims`` for a finished claim."""
     result, error, cpu = run.result, run.error, run.cpu_seconds
@@ -80,6 +99,7 @@ def claim_entry(run: ClaimRun, claim, *, seed: int, files: dict, notes: list) ->
         "undecided_reasons": dict(sorted(result.undecided_reasons.items())),
         "coverage": dict(sorted(result.coverage.items())),
         "counterexample": files.get("json"),
+        "degeneracies": counterexample_degeneracies(claim, result.counterexample),
         "certified": bool(cx["certificate"]["certified"]) if cx and cx.get("certificate") else None,
         "proof": encode(result.proof) if getattr(result, "proof", None) else None,
         "files": files,
@@ -104,10 +124,39 @@ def unfinished_result(claim) -> engine.ClaimResult:
                                      "runs it")
 
 
+def readings_of(entries: list, family: dict | None = None) -> dict:
+    """The readings table of every statement (``kpverify.claims.readings``) from the audit's entries; a
+    numerical-section statement surveyed over the model family (``family``: key -> survey) is decided there."""
+    from ..claims import READINGS
+    from ..claims.readings import reading_tables
+
+    tables = reading_tables(READINGS, entries)
+    for e in entries:
+        f = (family or {}).get(e["key"])
+        if not f:
+            continue
+        rows = []
+        for g in f.get("readings") or [f]:
+            cx = e.get("counterexample") if g["sentence"] == e["id"] else None
+            rows.append({"term": "the sentence, read as", "reading": g["sentence"], "text": g["text"],
+                         "verdict": g["verdict"], "counterexample": cx, "decided_by": "model-family survey",
+                         "basis": f"{g['models_tested']} models of the MSMA-like family"
+                                  + ("; the JSON is the illustrative model's counterexample" if cx else "")})
+        tables[e["id"]] = {"readings": rows, "strongest": None, "figure": f.get("figure"),
+                           "conclusion": "; ".join(f"{r['reading']}: {r['verdict']}" for r in rows)}
+    return tables
+
+
 def build_doc(claims, finished: dict, *, profile: str, settings: dict, seed: int, claims_file, run: dict,
-              timing: dict, version: str) -> dict:
+              timing: dict, version: str, family: dict | None = None) -> dict:
     """The whole audit.json for ``claims`` (in order) of which ``finished`` (key -> Finished) have run."""
     entries = [finished[c.key].entry if c.key in finished else unfinished_entry(c, seed=seed) for c in claims]
+    tables = readings_of(entries, family)
+    for e in entries:
+        if family and e["key"] in family:
+            e["family"] = family[e["key"]]
+        e["readings"] = tables[e["id"]]["readings"]
+        e["readings_conclusion"] = tables[e["id"]]["conclusion"]
     counts = {v: sum(1 for e in entries if e["verdict"] == v) for v in VERDICTS}
     return {
         "schema": AUDIT_SCHEMA,
@@ -121,6 +170,7 @@ def build_doc(claims, finished: dict, *, profile: str, settings: dict, seed: int
         "status": "complete" if counts["unfinished"] == 0 else "partial",
         "summary": counts,
         "claims": entries,
+        "readings": tables,
         "run": run,
         "timing": timing,
     }

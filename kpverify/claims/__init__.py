@@ -22,23 +22,35 @@ _MODULES = [
 ]
 
 
-def _load() -> dict[str, Claim]:
+def _optional(module: str):
+    try:
+        return importlib.import_module(module, __name__)
+    except ModuleNotFoundError as exc:
+        if exc.name == f"{__name__}{module}":
+            return None  # not written yet
+        raise
+
+
+def _load() -> tuple[dict[str, Claim], dict]:
     out: dict[str, Claim] = {}
+    theorems: dict = {}
     for name in _MODULES:
-        try:
-            mod = importlib.import_module(f".{name}", __name__)
-        except ModuleNotFoundError as exc:
-            if exc.name == f"{__name__}.{name}":
-                continue  # not written yet
-            raise
-        for claim in mod.CLAIMS:
+        mod = _optional(f".{name}")
+        if mod is None:
+            continue
+        readings = _optional(f".{name}.readings")
+        extra = list(getattr(readings, "STRONGEST", ())) if readings else []
+        for claim in [*mod.CLAIMS, *extra]:
             if claim.key in out:
                 raise RuntimeError(f"duplicate claim key {claim.key}")
             out[claim.key] = claim
-    return out
+        for th in getattr(readings, "THEOREMS", ()) if readings else ():
+            theorems[th.id] = th
+    return out, theorems
 
 
-CLAIMS = _load()
+#: claim key -> claim; READINGS: claim id -> ``readings.TheoremReadings`` (docs/readings.md)
+CLAIMS, READINGS = _load()
 
 
 def get_claims(ids=None, extra=()) -> list[Claim]:
@@ -66,4 +78,4 @@ def get_claims(ids=None, extra=()) -> list[Claim]:
     return out
 
 
-__all__ = ["CLAIMS", "Claim", "Evaluation", "VARIANTS", "get_claims"]
+__all__ = ["CLAIMS", "READINGS", "Claim", "Evaluation", "VARIANTS", "get_claims"]

@@ -193,8 +193,13 @@ class PiecewiseLinear(Curve):
         return float(x0 + num / (y1 - y0))
 
     def _mirror(self) -> "PiecewiseLinear":
-        """x -> -f(-x), also non-decreasing (used for the upper end of a level set)."""
-        m = PiecewiseLinear.derived(-self.x[::-1], -self.y[::-1], self.extrapolation)
+        """x -> -f(-x), also non-decreasing (used for the upper end of a level set); built once per curve
+        (a curve is not changed after construction), as level sets are asked for many times per case."""
+        m = self.__dict__.get("_mirror_curve")
+        if m is None or m._source_x is not self.x or m._source_y is not self.y:
+            m = PiecewiseLinear.derived(-self.x[::-1], -self.y[::-1], self.extrapolation)
+            m._source_x, m._source_y = self.x, self.y
+            self._mirror_curve = m
         return m
 
     def to_dict(self) -> dict:

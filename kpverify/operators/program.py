@@ -38,6 +38,15 @@ class PlaysProgram:
     def size(self) -> int:
         return self.weights.size
 
+    @property
+    def arrays(self) -> tuple:
+        """(weights, slope, x, y, off, n, ls, rs): the arguments of ``event_loop.run`` (built once)."""
+        cached = self.__dict__.get("_arrays")
+        if cached is None:
+            cached = (self.weights, float(self.slope), self.x, self.y, self.off, self.n, self.ls, self.rs)
+            object.__setattr__(self, "_arrays", cached)
+        return cached
+
 
 def merged(x: np.ndarray, y: np.ndarray, ls: float, rs: float) -> tuple[np.ndarray, np.ndarray]:
     """The knots of a piecewise-linear curve without those where the slope does not change."""

@@ -40,6 +40,40 @@ class ProofResult:
                 "precision_bits": self.precision_bits, "seconds": self.seconds, "reason": self.reason}
 
 
+#: claims registered with ``register_claim``: key "id.variant" -> (claim, obligation)
+REGISTERED: dict = {}
+
+
+def register_claim(claim, obligation) -> None:
+    """Let the checker read and prove counterexamples of ``claim``, a claim outside the built-in set (a test's
+    or a user's claims file; arXiv:2603.03891, docs/proofs.md).
+
+    ``obligation`` is either the key "id.variant" of a built-in claim whose quantity ``claim.evaluate``
+    measures *exactly* (its obligation is used, on the record read as that claim's: same evaluation
+    details), or a callable ``obligation(record, case, steps) -> arb`` enclosing lhs - rhs.  The record is
+    validated with ``claim``'s own hypotheses.  Registering a key again replaces it; a built-in key is refused."""
+    from ..claims import CLAIMS
+    from ..claims.base import Claim
+
+    if not isinstance(claim, Claim):
+        raise ParameterTypeError("claim", "a kpverify Claim instance", type(claim).__name__)
+    if claim.key in CLAIMS:
+        raise ParameterError("claim", "a claim outside the built-in set", claim.key)
+    if isinstance(obligation, str):
+        if obligation not in CLAIMS or obligation.split(".")[0] not in OBLIGATIONS:
+            raise ParameterError("obligation", "the id.variant of a built-in claim with a proof obligation",
+                                 obligation)
+    elif not callable(obligation):
+        raise ParameterTypeError("obligation", "a built-in claim key or a callable(record, case, steps)",
+                                 type(obligation).__name__)
+    REGISTERED[claim.key] = (claim, obligation)
+
+
+def unregister_claim(key: str) -> None:
+    """Forget a claim registered with ``register_claim`` (no error when it is not registered)."""
+    REGISTERED.pop(key, None)
+
+
 def read_counterexample(data):
     """(record, claim key, case) of a counterexample dict, validated as ``kpverify replay`` does."""
     from ..cases import case_from_dict, check_record
@@ -57,8 +91,10 @@ def read_counterexample(data):
         if key not in data:
             raise ParameterError(f"counterexample.{key}", "a value (missing field)")
     key = f"{data['claim']}.{data['variant']}"
-    if key not in CLAIMS:
-        raise ParameterError("counterexample.claim", f"a built-in claim ({len(CLAIMS)} known)", key)
+    claim = CLAIMS.get(key) or REGISTERED.get(key, (None,))[0]
+    if claim is None:
+        raise ParameterError("counterexample.claim", f"a built-in claim ({len(CLAIMS)} known) or a registered one",
+                             key)
     try:
         case = case_from_dict(data["case"])
     except KpverifyError:
@@ -66,7 +102,7 @@ def read_counterexample(data):
     except (KeyError, TypeError, ValueError) as exc:
         raise ParameterError("counterexample.case", "a case as the audit writes it",
                              f"{type(exc).__name__}: {exc}") from None
-    check_record(data, CLAIMS[key], case)
+    check_record(data, claim, case)
     return data, key, case
 
 
@@ -79,6 +115,11 @@ def prove_counterexample(data: dict, *, precision: int = 128) -> ProofResult:
     record, key, case = read_counterexample(data)
     start = time.perf_counter()
     obligation = OBLIGATIONS.get(record["claim"])
+    if key in REGISTERED:
+        obligation = REGISTERED[key][1]
+        if isinstance(obligation, str):  # the quantity of a built-in claim: its obligation, on its record
+            record = dict(record, claim=obligation.split(".")[0], variant=obligation.split(".", 1)[1])
+            obligation = OBLIGATIONS[record["claim"]]
     if obligation is None:
         return ProofResult("not-proved", None, precision, time.perf_counter() - start,
                            f"no proof obligation for claim {key}")

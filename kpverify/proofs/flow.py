@@ -41,6 +41,8 @@ class Piece:
                                                              - self.alpha * phi(self.lam, tau))
 
     def e(self, t):
+        if not self.rest and is_constant(self.atoms):  # r = R: e(t) = e(t0) e^{-lam (t - t0)} (no cancellation)
+            return (-self.lam * (t - self.t0)).exp() * (value(self.atoms, self.t0) - self.alpha - self.beta * self.u0)
         return value(self.atoms, t) - self.alpha - self.beta * self.u(t)
 
     def w(self, t):
@@ -400,13 +402,23 @@ def newton(f, fp, X):
     return X
 
 
-def terminal(flow, max_steps: int = 10000):
+def terminal(flow, max_steps: int = 10000, limit=None):
     """After ``run()`` with r constant from the flow's end on: ("rest"|"converge", u_lim) or ("diverge", rate).
 
     With r = R constant the ODE is autonomous: e keeps its sign on each stretch (e' = -lam e), u is
     monotone, crosses each knot ahead at most once (exact crossing times are not needed), and either
-    rests (e = 0), drifts linearly (beta = 0: rate K |e|), or tends to u_eq = (R - alpha)/beta."""
-    atoms = flow.sig.atoms(flow.t_end.upper())
+    rests (e = 0), drifts linearly (beta = 0: rate K |e|), or tends to u_eq = (R - alpha)/beta.
+
+    ``limit`` = R: r is not constant but increases to R with r < R after the flow's end (``limit_tail``), and
+    e > 0 there.  Then e stays > 0 (at e = 0, u' = 0 so e' = r' > 0), u increases with H(u) < r < R along the
+    ascending branch, so u tends to the first u where that branch reaches R (the same walk with r = R), or
+    diverges when it never does."""
+    if limit is not None:
+        if not flow.at(flow.t_end)["e"] > 0:
+            raise NotProved("e is not proved > 0 where the input's monotone tail starts")
+        atoms = [("poly", limit, arb(0), arb(0))]
+    else:
+        atoms = flow.sig.atoms(flow.t_end.upper())
     if not is_constant(atoms):
         raise NotProved("the input is not constant after the horizon: no terminal analysis")
     R = value(atoms, flow.t)

@@ -8,14 +8,13 @@ steps.  It raises ``NotProved`` when a step fails and ``Unsupported`` for kinds 
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from flint import arb
 
-from .balls import NotProved, Unsupported, exact_eq, hull
+from .balls import NotProved, Unsupported
 from .flow import Flow, terminal
 from .operators import BallCurve, BallOperator
+from .periodic import frozen_orbit, krawczyk
 from .signals import BallSignal
 
 
@@ -71,8 +70,8 @@ def grid(T, n=32):
 def periodic_state(st: Setting, u0, w0, steps, order: int = 1, label: str = "x_p"):
     """(u0, spec, how): a state whose solution is proved order*T-periodic, equal or next to (u0, w0).
 
-    Rest (e = 0 and r constant), a frozen-memory orbit with w = mean r exactly (scalar play), or a
-    box B around the state with P^order(B) inside B (Brouwer: a periodic state in B)."""
+    Rest (e = 0 and r constant), a frozen-memory orbit with H = mean r exactly (``periodic.frozen_orbit``),
+    or a Krawczyk box (``periodic.krawczyk``)."""
     T = st.period() * order
     spec = st.spec(w0)
     try:
@@ -82,79 +81,17 @@ def periodic_state(st: Setting, u0, w0, steps, order: int = 1, label: str = "x_p
             return arb(u0), spec, "rest"
     except NotProved:
         pass
-    op = st.op
-    if (op.m == 1 and exact_eq(op.c[0], arb(1)) and op.offset.is_zero() and op.slope.is_zero()
-            and w0 is not None and abs(float(np.atleast_1d(w0)[0]) - float(st.sig.mean().mid())) <= 1e-9):
-        wm = st.sig.mean()
-        try:
-            fl = st.flow(arb(u0), [("w", wm)], T)
-            if fl.activations == 0 and all(m[0] == "f" for p in fl.pieces for m in p.modes):
-                steps.append(f"{label}: frozen-memory orbit with w = mean r exactly (file: {float(np.atleast_1d(w0)[0])!r}), "
-                             "memory free over the whole period (band containment proved): exactly T-periodic")
-                return arb(u0), [("w", wm)], "frozen"
-        except NotProved:
-            pass
-    return periodic_box(st, u0, w0, order, steps, label)
-
-
-def periodic_box(st: Setting, u0, w0, order, steps, label):
-    T = st.period() * order
-    w = [None] * st.op.m if w0 is None else list(np.atleast_1d(np.asarray(w0, dtype=float)))
-    last = "no box tried"
-    for rho in (1e-10, 1e-8, 1e-12, 1e-14, 1e-6):
-        r = rho * max(1.0, abs(u0))
-        ub = arb(u0, r)
-        spec = []
-        for i in range(st.op.m):
-            if w[i] is None:
-                spec.append(("on", "r"))
-                continue
-            gl = float(st.op.left[i](arb(u0)).mid())
-            gr = float(st.op.right[i](arb(u0)).mid())
-            if abs(w[i] - gl) <= 1e-9 * max(1.0, abs(gl)):
-                spec.append(("on", "l"))
-            elif abs(w[i] - gr) <= 1e-9 * max(1.0, abs(gr)):
-                spec.append(("on", "r"))
-            else:
-                spec.append(("w", arb(w[i], r)))
-        try:
-            fl = st.flow(ub, spec, T)
-        except NotProved as exc:
-            last = str(exc)
-            continue
-        if all(k == "on" for k, _ in spec):
-            # 1-D: the state is (u, curves(u)); P keeps every element on its curve for all u in B (the box
-            # run), so g(u) = u(mT; u) - u is continuous on B: opposite signs at its ends give a fixed point
-            if not all(m[0] == "on" and m[1] == k[1] for k, m in zip(spec, fl.modes)):
-                last = f"the memory does not return to the same curves after {order} period(s)"
-                continue
-            try:
-                ga = st.flow(ub.lower(), spec, T).u - ub.lower()
-                gb = st.flow(ub.upper(), spec, T).u - ub.upper()
-            except NotProved as exc:
-                last = str(exc)
-                continue
-            if (ga > 0 and gb < 0) or (ga < 0 and gb > 0):
-                steps.append(f"{label}: on B = u0 +- {r:.1e} (memory on its curves) P^{order} keeps the memory on the "
-                             f"same curves and u(mT) - u changes sign across B: a {order}T-periodic state in B (IVT)")
-                return ub, spec, "box"
-            last = f"u(mT) - u has no proven sign change across B (radius {r:.1e})"
-            continue
-        if not ub.contains(fl.u):
-            last = f"P^{order}(B) is not inside B in u (radius {r:.1e})"
-            continue
-        inside = True
-        for (kind, val), m in zip(spec, fl.modes):
-            if kind == "on":
-                inside &= m[0] == "on" and m[1] == val
-            else:
-                inside &= m[0] == "f" and val.contains(m[1])
-        if inside:
-            steps.append(f"{label}: box B of radius {r:.1e} around the stored state with P^{order}(B) inside B "
-                         f"(Brouwer): a {order}T-periodic state exists in B")
-            return ub, spec, "box"
-        last = f"P^{order}(B) is not inside B in the memory (radius {r:.1e})"
-    raise NotProved(f"{label}: no periodic state proved near the stored one ({last})")
+    w = None if w0 is None else [float(x) for x in np.atleast_1d(np.asarray(w0, dtype=float))]
+    if w is not None and len(w) != st.op.m:
+        raise Unsupported("an initial state whose size is not the number of play elements")
+    before = len(steps)
+    for how, attempt in (("frozen", frozen_orbit), ("krawczyk", krawczyk)):
+        got = attempt(st, float(u0), w, order, steps, label)
+        if got is not None:
+            return got[0], got[1], how
+    tried = "; ".join(x.split(": ", 1)[1] for x in steps[before:])
+    raise NotProved(f"{label}: no periodic state proved near the stored one (not a rest point, no frozen-memory "
+                    f"orbit{'; ' + tried if tried else ''})")
 
 
 # --------------------------------------------------------------------------- obligations
@@ -216,18 +153,26 @@ def level_points(st, R):
 
 
 def limit_of(st, u0, w0, steps, label="u"):
-    tail = st.sig.tail_start()
+    tail, R = st.sig.tail_start(), None
     if tail is None:
-        raise Unsupported("a limit claim whose input is not constant after a finite time")
+        got = st.sig.limit_tail()
+        if got is None:
+            raise Unsupported("a limit claim whose input is neither constant after a finite time nor a lone "
+                              "Fig. 4 burst with a proven monotone tail")
+        tail, R = got
+        steps.append(f"{label}: r is increasing with r < R = {float(R.mid()):g} on [{float(tail.mid()):g}, inf) "
+                     "(the burst's tail bounds, proved at t1) and r -> R")
     fl = st.flow(arb(u0), st.spec(w0), tail)
-    kind, val = terminal(fl)
+    kind, val = terminal(fl, limit=R)
+    tail = float(tail.mid()) if isinstance(tail, arb) else tail
+    from_ = "r constant" if R is None else "r increasing to R (e > 0 proved there)"
     if kind == "diverge":
-        steps.append(f"{label}: r constant from t = {tail:g}; the last branch piece is flat with no knot ahead: "
+        steps.append(f"{label}: {from_} from t = {tail:g}; the last branch piece is flat with no knot ahead: "
                      f"u drifts at rate K|e| = {float(val.mid()):.6g} > 0, so u diverges")
         if not val > 0:
             raise NotProved("the terminal drift rate is not proved positive")
         return None
-    steps.append(f"{label}: r constant from t = {tail:g}; terminal analysis: {kind} to u = {float(val.mid()):.10g}")
+    steps.append(f"{label}: {from_} from t = {tail:g}; terminal analysis: {kind} to u = {float(val.mid()):.10g}")
     return val
 
 
@@ -239,9 +184,11 @@ def dist_set(x, pts):
 
 def constant_limit(record, case, steps):
     st = Setting(case)
-    R = st.sig.atoms(arb(st.sig.tail_start() or 0))
     from .signals import value
-    Rv = value(R, arb(0))
+    if st.sig.tail_start() is None and st.sig.limit_tail() is not None:
+        Rv = st.sig.limit_tail()[1]
+    else:
+        Rv = value(st.sig.atoms(arb(st.sig.tail_start() or 0)), arb(0))
     u1, u2 = level_points(st, Rv)
     steps.append(f"u1 = {None if u1 is None else float(u1.mid())}, u2 = {None if u2 is None else float(u2.mid())} "
                  "from the exact piecewise-linear boundary curves")
@@ -274,20 +221,30 @@ def _best(values):
 
 
 def two_solutions(record, case, steps):
+    """The two-solution quantities.  For the periodic-stability claims u_p is an exactly periodic solution
+    next to the file's x_p; the quantity must then hold for that pair *and* for the file's own pair (x_p, x),
+    so a violation made by the substitution alone (x = x_p in the file) is never proved."""
     st = Setting(case)
     key = record["claim"]
     sa, sb = case.initial, case.second
     if sb is None:
         raise Unsupported("a two-solution claim without a second initial state")
-    ua0, spa = arb(sa.u0), st.spec(sa.w0)
-    if key in ("periodic-stability", "periodic-lyapunov-stability"):
-        ua0, spa, _ = periodic_state(st, sa.u0, sa.w0, steps)
     T_end = st.period() if key == "poincare-nonexpansive" else arb(case.t_end)
-    fa = st.flow(ua0, spa, T_end)
+    fa = st.flow(arb(sa.u0), st.spec(sa.w0), T_end)
     fb = st.flow(arb(sb.u0), st.spec(sb.w0), T_end)
     steps.append(f"both solutions enclosed over [0, {float(T_end.mid()):.6g}] ({len(fa.events)} + {len(fb.events)} events)")
     tv = _ev(record, "t_violation")
     times = grid(arb(case.t_end)) + ([arb(tv)] if tv is not None and tv <= case.t_end else [])
+    v = _two(st, key, fa, fb, T_end, times, steps)
+    if key in ("periodic-stability", "periodic-lyapunov-stability"):
+        ua0, spa, _ = periodic_state(st, sa.u0, sa.w0, steps)
+        fp = st.flow(ua0, spa, T_end)
+        steps.append("the same quantity with u_p the exactly periodic solution; the violation is the smaller one")
+        v = v.min(_two(st, key, fp, fb, T_end, times, []))
+    return v
+
+
+def _two(st, key, fa, fb, T_end, times, steps):
     if key == "poincare-nonexpansive":
         ua, _ = state_of(fa, T_end)
         ub, _ = state_of(fb, T_end)
@@ -320,7 +277,7 @@ def periodic_pair(record, case, steps):
     ub, spb, _ = periodic_state(st, case.second.u0, case.second.w0, steps, label="x_b")
     T = st.period()
     fa, fb = st.flow(ua, spa, T), st.flow(ub, spb, T)
-    if record["variant"] == "as-stated":
+    if as_stated(record):
         steps.append("max(|u_a(0) - u_b(0)|, |w_a(0) - w_b(0)|) of the two periodic solutions")
         return gap(state_of(fa, 0), state_of(fb, 0))
     tv = _ev(record, "t_violation")
@@ -335,7 +292,7 @@ def one_period(record, case, steps):
     """periodic-all-solutions: |x(T) - x(0)| (as stated), |P(x) - x| on an mT-periodic state (repaired)."""
     st = Setting(case)
     T = st.period()
-    if record["variant"] == "as-stated":
+    if as_stated(record):
         fl = st.flow(arb(case.initial.u0), st.spec(case.initial.w0), T)
         steps.append("|x(T) - x(0)| (max-norm) at the exact period T")
         return gap(state_of(fl, T), state_of(fl, 0))
@@ -377,6 +334,13 @@ def fig5(record, case, steps):
         return lower_M(s1, f1, o1) - f2.sup_abs_e()
     steps.append("M(K2) >= |e(t_max)| on orbit 2; M(K1) <= sup |e| enclosed over a period of orbit 1")
     return lower_M(s2, f2, o2) - f1.sup_abs_e()
+
+
+def as_stated(record) -> bool:
+    """The as-stated quantity: the as-stated variant and the readings' variants (``strongest``, ``reading-...``),
+    which measure the as-stated statement on fewer cases (docs/readings.md)."""
+    v = record["variant"]
+    return v in ("as-stated", "strongest") or v.startswith("reading-")
 
 
 #: claim id -> obligation (the variants share it unless said otherwise)

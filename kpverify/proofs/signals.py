@@ -46,6 +46,11 @@ class BallSignal:
             per = sig._period
             self.parts.append(("pl", ([float(x) for x in sig.t], [float(v) for v in sig.values],
                                       None if per is None else float(per))))
+        elif kind == "saturating_burst":
+            n = float(sig.n)
+            if n != int(n) or not 1 <= n <= 64:
+                raise Unsupported("signal kind 'saturating_burst' with a non-integer n (t^n of a ball near 0)")
+            self.parts.append(("burst", tuple(float(getattr(sig, k)) for k in BURST)))
         else:
             raise Unsupported(f"signal kind {kind!r} (no rigorous closed form)")
 
@@ -99,6 +104,8 @@ class BallSignal:
             elif kind == "jump":
                 t0, v0, v1 = data
                 out.append(("poly", arb(v1 if s >= arb(t0) else v0), arb(0), arb(0)))
+            elif kind == "burst":
+                out.append(("burst",) + tuple(arb(x) for x in data))
             else:
                 ts, vs, per = self._pl_knots(data)
                 base = arb(0)
@@ -126,6 +133,8 @@ class BallSignal:
         """A time after which r is constant (exact float), or None (periodic or non-constant sine)."""
         t = 0.0
         for kind, data in self.parts:
+            if kind == "burst":
+                return None
             if kind == "sin":
                 if data[1] != 0.0:
                     return None
@@ -149,7 +158,7 @@ class BallSignal:
                 pers.append(2 * arb.pi() / arb(data[2]))
             elif kind == "pl" and data[2] is not None:
                 pers.append(arb(data[2]))
-            elif kind == "jump" or (kind == "pl" and len(data[0]) > 1):
+            elif kind in ("jump", "burst") or (kind == "pl" and len(data[0]) > 1):
                 return None
         if not pers:
             return None
@@ -179,7 +188,7 @@ class BallSignal:
                         acc += (vs[j] + vs[j + 1]) * (ts[j + 1] - ts[j]) / 2
                     m += acc / arb(per)
             else:
-                raise Unsupported("mean of a step input")
+                raise Unsupported(f"mean of a {'step' if kind == 'jump' else 'burst'} input")
         return m
 
     def bounds(self):
@@ -192,11 +201,115 @@ class BallSignal:
             elif kind == "jump":
                 lo_ += arb(min(data[1], data[2]))
                 hi_ += arb(max(data[1], data[2]))
+            elif kind == "burst":  # a1 g in [min(0, a1), max(0, a1)], |Gaussian term| <= |c|
+                a1, c = arb(data[0]), abs(_burst_c(*(arb(x) for x in data)))
+                lo_ += arb(0).min(a1) - c
+                hi_ += arb(0).max(a1) + c
             else:
                 vs = self._pl_knots(data)[1]
                 lo_ += min(vs, key=lambda x: float(x.mid()))
                 hi_ += max(vs, key=lambda x: float(x.mid()))
         return lo_, hi_
+
+
+    def limit_tail(self):
+        """(t1, R): r is increasing with r < R on [t1, inf) and r -> R (a lone Fig. 4 burst with a1 > 0), or None.
+
+        With g = t^n/(h^n + t^n) and the Gaussian term G: for t >= t1 >= h, t1 > mu,
+        a1 g' >= a1 n h^n/(4 t^(n+1)), |G'| <= |c| (omega + (t - mu)/sigma^2) e^{-(t - mu)^2/(2 sigma^2)},
+        a1 (1 - g) >= a1 h^n/(2 t^n), |G| <= |c| e^{-(t - mu)^2/(2 sigma^2)}.  The ratios Q1 = |G'|-bound /
+        g'-bound and Q2 = |G|-bound / (1 - g)-bound have log-derivatives <= 1/(t1 - mu) + (n + 1)/t1 -
+        (t1 - mu)/sigma^2 on [t1, inf): when that is < 0 they decrease, so Q1(t1) < 1 and Q2(t1) < 1 suffice."""
+        if len(self.parts) != 1 or self.parts[0][0] != "burst":
+            return None
+        a1, a2, n, h, sg, mu, om = (arb(x) for x in self.parts[0][1])
+        if not a1 > 0:
+            return None
+        c, s2 = abs(_burst_c(a1, a2, n, h, sg, mu, om)), sg * sg
+        for k in range(1, 200):
+            t1 = arb(max(float(h.mid()), float(mu.mid()) + 0.1 * k * float(sg.mid())))
+            x = t1 - mu
+            if not (x > 0 and t1 >= h) or not (1 / x + (n + 1) / t1 - x / s2 < 0):
+                continue
+            gauss, k_ = (-(x * x) / (2 * s2)).exp(), int(float(n.mid()))
+            q1 = 4 * c * (om + x / s2) * gauss * _pw(t1, k_ + 1) / (a1 * n * _pw(h, k_))
+            q2 = 2 * c * gauss * _pw(t1, k_) / (a1 * _pw(h, k_))
+            if q1 < 1 and q2 < 1:
+                return t1, a1
+        return None
+
+
+BURST = ("a1", "a2", "n", "h", "sigma", "mu", "omega")
+
+
+def _pw(x: arb, k: int) -> arb:
+    """x^k by products (an integer power of a ball holding 0 can be nan in python-flint)."""
+    out = arb(1)
+    for _ in range(k):
+        out = out * x
+    return out
+
+
+def _burst_c(a1, a2, n, h, sg, mu, om):
+    return a2 / (sg * (2 * arb.pi()).sqrt())
+
+
+def _burst(a, t):
+    """(r, r') of the burst atom at the ball t: a1 t^n/(h^n + t^n) + c e^{-(t - mu)^2/(2 sigma^2)} sin(omega t)."""
+    _, a1, a2, n, h, sg, mu, om = a
+    k = int(float(n.mid()))
+    c, hn, tn = _burst_c(a1, a2, n, h, sg, mu, om), _pw(h, k), _pw(t, k)
+    z = t - mu
+    G = c * (-(z * z) / (2 * sg * sg)).exp()
+    sn, cs = (om * t).sin_cos()
+    val = a1 * tn / (hn + tn) + G * sn
+    der = a1 * n * hn * _pw(t, k - 1) / ((hn + tn) * (hn + tn)) + G * (om * cs - z / (sg * sg) * sn)
+    return val, der
+
+
+_PRIMITIVES: dict = {}  # (precision, burst, lam, m0) -> {m: P(m)}, P(m) = int_{m0}^{m} e^{lam (s - m0)} r(s) ds
+
+
+def _key(x: arb):
+    return (x.mid().man_exp(), x.rad().man_exp())
+
+
+def _burst_kernel(a, lam: arb, t0: arb, t: arb) -> arb:
+    """int_{t0}^{t} e^{-lam (t - s)} r_burst(s) ds: e^{-lam (t - m0)} P(m) with P integrated by acb.integral
+    (rigorous) between exact points (from the nearest point already integrated), plus |length| x sup |integrand|
+    over the parts inside the end balls t0 and t."""
+    from flint import acb, ctx
+
+    m0, m = t0.mid(), t.mid()
+    _, a1, a2, n, h, sg, mu, om = a
+    k = int(float(n.mid()))
+    c, hn = acb(_burst_c(a1, a2, n, h, sg, mu, om)), acb(_pw(h, k))
+    A1, MU, S2, OM, LAM, M0 = acb(a1), acb(mu), acb(2 * sg * sg), acb(om), acb(lam), acb(m0)
+
+    def f(s, _analytic):
+        sk = acb(1)
+        for _ in range(k):
+            sk = sk * s
+        z = s - MU
+        return (A1 * sk / (hn + sk) + c * (-(z * z) / S2).exp() * (OM * s).sin()) * (LAM * (s - M0)).exp()
+
+    key = (ctx.prec, tuple(_key(x) for x in a[1:]), _key(lam), _key(m0))
+    table = _PRIMITIVES.setdefault(key, {})
+    if len(_PRIMITIVES) > 4096:
+        _PRIMITIVES.clear()
+        table = _PRIMITIVES.setdefault(key, {})
+    mk = _key(m)
+    if mk not in table:
+        fm = float(m)
+        near = min(table.items(), key=lambda kv: abs(kv[1][0] - fm), default=None)
+        p, Pp = (m0, arb(0)) if near is None or abs(near[1][0] - fm) > abs(float(m0) - fm) else near[1][1:]
+        table[mk] = (fm, m, Pp + (acb.integral(f, acb(p), acb(m)).real if not (p == m) else arb(0)))
+    out = (-lam * (t - m0)).exp() * table[mk][2]
+    for end in (t0, t):  # int over the rest of an end ball: |length| <= rad, the integrand bounded on the ball
+        if not end.is_exact():
+            bound = abs(_burst(a, end)[0]) * (abs(lam) * abs(t - end).upper()).exp()
+            out += arb(0, 1) * (end.rad() * bound)
+    return out
 
 
 def is_constant(atoms) -> bool:
@@ -208,6 +321,8 @@ def value(atoms, t: arb) -> arb:
     for a in atoms:
         if a[0] == "poly":
             out += a[1] + a[2] * (t - a[3])
+        elif a[0] == "burst":
+            out += _burst(a, t)[0]
         else:
             out += a[1] * (a[2] * t + a[3]).sin()
     return out
@@ -218,6 +333,8 @@ def deriv(atoms, t: arb) -> arb:
     for a in atoms:
         if a[0] == "poly":
             out += a[2]
+        elif a[0] == "burst":
+            out += _burst(a, t)[1]
         else:
             out += a[1] * a[2] * (a[2] * t + a[3]).cos()
     return out
@@ -245,6 +362,8 @@ def kernel(atoms, lam: arb, t0: arb, t: arb) -> arb:
                 out += c0 * tau + a[2] * tau * tau / 2
             else:
                 out += c0 * ph + a[2] * (tau - ph) / lam
+        elif a[0] == "burst":
+            out += _burst_kernel(a, lam, t0, t)
         else:
             A, om, p = a[1], a[2], a[3]
             s0, c0 = (om * t0 + p).sin_cos()

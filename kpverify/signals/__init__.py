@@ -10,6 +10,7 @@ from .piecewise_linear import PiecewiseLinearSignal
 from .saturating_burst import SaturatingBurst
 from .serialization import signal_from_dict
 from .sine import PAPER_FIG5_HZ, Sine
+from .sine_train import SineTrain
 from .step import Step
 from .sum import Sum
 
@@ -18,6 +19,7 @@ __all__ = [
     "Constant",
     "Step",
     "Sine",
+    "SineTrain",
     "SaturatingBurst",
     "PiecewiseLinearSignal",
     "Sum",

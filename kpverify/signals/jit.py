@@ -262,11 +262,11 @@ def _sine_exp_value(d, o, t0, t1, lam):
     """(E(t0, t1; lam), r(t1)) of a sine term: the phase at t1 is reduced once for both."""
     offset, amp, w, ph = d[o], d[o + 1], d[o + 2], d[o + 3]
     D = t1 - t0
-    part_o = offset * phi1(lam, D)
     if amp == 0.0:
-        return part_o, offset
+        return offset * phi1(lam, D), offset
     x, y = lam * D, w * D
     if x * x + y * y <= 1.0:
+        part_o = offset * phi1(lam, D)
         z = complex(x, y)
         mz = -z
         acc = complex(_INV_FACT[21], 0.0)
@@ -274,12 +274,14 @@ def _sine_exp_value(d, o, t0, t1, lam):
             acc = acc * mz + _INV_FACT[k]
         vr, vi = D * acc.real, D * acc.imag
     else:
+        em = math.expm1(-x)  # shared with phi1(lam, D) (the same operations)
+        part_o = offset * (phi1(lam, D) if (lam == 0.0 or x < 1e-8) else -em / lam)
         ha, la = reduced_phase(w, t0, 0.0)
         hb, lb = reduced_phase(w, t1, 0.0)
         yr = (hb - ha) + (lb - la)
         ex = math.exp(-x)
         sh = math.sin(0.5 * yr)
-        nr = -math.expm1(-x) + ex * 2.0 * (sh * sh)
+        nr = -em + ex * 2.0 * (sh * sh)
         ni = ex * math.sin(yr)
         # (nr + i ni) / (lam + i w), w > 0
         den = lam * lam + w * w

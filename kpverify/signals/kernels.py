@@ -26,6 +26,15 @@ def phi1D(lam: float, D):
 INV_FACT = tuple(1.0 / math.factorial(k) for k in range(23))
 INV_FACT_PHI1 = INV_FACT[21:0:-1]  # 1/21!, ..., 1/1!: the Horner coefficients of phi1 (Sine)
 
+
+def phi1_series(z: complex) -> complex:
+    """phi1(z) = (1 - e^{-z})/z = sum_k (-z)^k/(k+1)! by Horner from k = 21 (for |z| <= 1: Sine, SineTrain)."""
+    mz = -z
+    acc = complex(INV_FACT[21])
+    for c in INV_FACT_PHI1:
+        acc = acc * mz + c
+    return acc
+
 # psi(x) = (1 - e^{-x}(1 + x)) / x^2 = sum_j (-1)^j (j+1)/(j+2)! x^j
 _PSI_COEF = tuple((-1) ** j * (j + 1) / math.factorial(j + 2) for j in range(22))
 

@@ -23,6 +23,15 @@ class SignalProgram:
     sizes: np.ndarray  # int64
     data: np.ndarray  # float64
 
+    @property
+    def arrays(self) -> tuple:
+        """(codes, offsets, sizes, data): the argument of the compiled kernels (built once)."""
+        cached = self.__dict__.get("_arrays")
+        if cached is None:
+            cached = (self.codes, self.offsets, self.sizes, self.data)
+            object.__setattr__(self, "_arrays", cached)
+        return cached
+
 
 def _term(s) -> tuple[int, list[float]] | None:
     from .constant import Constant

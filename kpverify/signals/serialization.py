@@ -11,6 +11,7 @@ from .constant import Constant
 from .piecewise_linear import PiecewiseLinearSignal
 from .saturating_burst import SaturatingBurst
 from .sine import Sine
+from .sine_train import SineTrain
 from .step import Step
 from .sum import MAX_SUM_DEPTH, Sum
 
@@ -19,6 +20,7 @@ _SCHEMA: dict[str, tuple[type, tuple[str, ...], tuple[str, ...]]] = {
     "constant": (Constant, ("value",), ()),
     "step": (Step, ("value", "t0"), ("rise", "initial")),
     "sine": (Sine, ("offset", "amplitude", "omega"), ("phase",)),
+    "sine_train": (SineTrain, ("offset", "amplitude", "omega", "decay"), ("chirp", "half_periods")),
     "saturating_burst": (SaturatingBurst, ("a1", "a2", "n", "h", "sigma", "mu", "omega"), ()),
     "piecewise_linear": (PiecewiseLinearSignal, ("t", "values"), ("period",)),
     "sum": (Sum, ("terms",), ()),

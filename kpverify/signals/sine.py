@@ -11,7 +11,7 @@ from ..validation import finite_float
 from .base import Signal, family
 from .doubledouble import EPS, PI, reduced_phase_scalar, sin_cos, sin_cos_scalar
 from .intervals import sin_range_scalar
-from .kernels import INV_FACT, INV_FACT_PHI1, phi1
+from .kernels import phi1, phi1_series
 
 
 #: The Fig. 5 frequencies in Hz (the paper's text is ambiguous about rad/s vs Hz; see docs/signals.md).
@@ -136,12 +136,7 @@ class Sine(Signal):
         x, y = lam * D, w * D
         z = complex(x, y)
         if abs(z) <= 1.0:
-            # D * phi1(z), phi1(z) = (1 - e^{-z})/z = sum_k (-z)^k/(k+1)!, Horner from k = 21
-            mz = -z
-            acc = complex(INV_FACT[21])
-            for c in INV_FACT_PHI1:
-                acc = acc * mz + c
-            val = D * acc
+            val = D * phi1_series(z)
         else:
             ha, la = reduced_phase_scalar(w, t0)
             hb, lb = reduced_phase_scalar(w, t1)

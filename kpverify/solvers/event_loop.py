@@ -7,7 +7,11 @@ bisection with the rigorous exclusion test, then Brent's method (scipy's brentq,
 branch knots are crossed exactly.  The branch is never built: each element of the sum of plays
 keeps its own mode (engaged on its curve, or waiting at its level w_i) and its next kink, so a
 turn costs O(m) and knots of the curve the motion does not follow are no events.
-Imported lazily by ``reference.py``; numba compiles on first use and caches next to this module.
+Every closed-form evaluation is used once: a chunk end's u and g serve the turn search, Brent's
+brackets (the iterates of scipy's brentq, started from the values already known) and the next
+chunk, and Brent returns u and g at its root.  The arrays go down the loop as reference-count-free
+``borrowed`` views.  Imported lazily by ``reference.py``; numba compiles on first use and caches
+its kernels (``kpverify.jitcache``).
 """
 
 from __future__ import annotations
@@ -15,11 +19,30 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba.core.extending import intrinsic
+from numba.np.arrayobj import populate_array
+
 from ..jitcache import njit
 
 from ..signals.jit import phi1 as _phi1
 from ..signals.jit import r_dbounds, r_deriv, r_eval, r_exp_integral, r_exp_integral_value
 from . import reference
+
+
+@intrinsic
+def borrowed(typingctx, arr):
+    """A view of ``arr`` without its reference count (no meminfo): numba's atomic incref/decref of the
+    arrays passed down the hot path took half the loop's time.  The caller keeps ``arr`` alive."""
+
+    def codegen(context, builder, sig, args):
+        src = context.make_array(sig.args[0])(context, builder, args[0])
+        out = context.make_array(sig.return_type)(context, builder)
+        populate_array(out, data=src.data, shape=src.shape, strides=src.strides, itemsize=src.itemsize,
+                       meminfo=None)
+        return out._getvalue()
+
+    return arr(arr), codegen
+
 
 #: one source with the Python loop: its plain-float helpers, compiled as they are
 _tau_forward = njit(cache=True)(reference._tau_forward)
@@ -86,16 +109,14 @@ def c_first_reach(x, y, o, n, ls, rs, level):
 
 
 @njit(cache=True)
-def advance_states(states, u, x, y, off, n, ls, rs):
-    """w_i = clamp(w_i, gamma_r,i(u), gamma_l,i(u)): the exact state after a monotone move to u."""
-    out = states.copy()
+def advance_states(states, u, x, y, off, n, ls, rs, out):
+    """out_i = clamp(w_i, gamma_r,i(u), gamma_l,i(u)): the exact state after a monotone move to u."""
     for i in range(states.size):
         cu, cd = 2 * i, 2 * i + 1
         lo = c_eval(x, y, off[cu], n[cu], ls[cu], rs[cu], u)
         hi = -c_eval(x, y, off[cd], n[cd], ls[cd], rs[cd], -u)
-        v = out[i]
+        v = states[i]
         out[i] = lo if v < lo else (hi if v > hi else v)
-    return out
 
 
 # --- one linear piece ---------------------------------------------------------------------------
@@ -147,33 +168,39 @@ def _excluded(sig, P, d, a, b, ga, gb, tol):
 
 @njit(cache=True)
 def _f(sig, P, mode, d, x_end, t, cnt):
+    """(f(t), u(t)): f = u - x_end (mode 0) or d g (mode 1)."""
     if mode == 0:
-        return piece_u(sig, P, t, cnt) - x_end
-    return d * piece_ug(sig, P, t, cnt)[1]
+        u = piece_u(sig, P, t, cnt)
+        return u - x_end, u
+    u, g = piece_ug(sig, P, t, cnt)
+    return d * g, u
 
 
 @njit(cache=True)
-def brentq(sig, P, mode, d, x_end, xa, xb, xtol, rtol, maxiter, cnt):
-    """scipy.optimize.brentq (Zeros/brentq.c) on f = u - x_end (mode 0) or d g (mode 1)."""
+def brentq(sig, P, mode, d, x_end, xa, xb, fa, fb, ua, ub, xtol, rtol, maxiter, cnt):
+    """scipy.optimize.brentq (Zeros/brentq.c) on f = u - x_end (mode 0) or d g (mode 1), started from the
+    values fa = f(xa), fb = f(xb) the caller has (u there: ua, ub, nan when not known).  Returns (the root
+    x, f(x), u(x)): the caller needs no evaluation at x again."""
     xpre, xcur = xa, xb
     xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
-    fpre = _f(sig, P, mode, d, x_end, xpre, cnt)
-    fcur = _f(sig, P, mode, d, x_end, xcur, cnt)
+    fpre, fcur = fa, fb
+    upre, ucur, ublk = ua, ub, np.nan
     if fpre == 0.0:
-        return xpre
+        return xpre, fpre, upre
     if fcur == 0.0:
-        return xcur
+        return xcur, fcur, ucur
     for _ in range(maxiter):
         if fpre != 0.0 and fcur != 0.0 and ((fpre < 0.0) != (fcur < 0.0)):
-            xblk, fblk = xpre, fpre
+            xblk, fblk, ublk = xpre, fpre, upre
             spre = scur = xcur - xpre
         if abs(fblk) < abs(fcur):
             xpre, xcur, xblk = xcur, xblk, xcur
             fpre, fcur, fblk = fcur, fblk, fcur
+            upre, ucur, ublk = ucur, ublk, ucur
         delta = (xtol + rtol * abs(xcur)) / 2
         sbis = (xblk - xcur) / 2
         if fcur == 0.0 or abs(sbis) < delta:
-            return xcur
+            return xcur, fcur, ucur
         if abs(spre) > delta and abs(fcur) < abs(fpre):
             if xpre == xblk:
                 stry = -fcur * (xcur - xpre) / (fcur - fpre)
@@ -187,45 +214,47 @@ def brentq(sig, P, mode, d, x_end, xa, xb, xtol, rtol, maxiter, cnt):
                 spre, scur = sbis, sbis
         else:
             spre, scur = sbis, sbis
-        xpre, fpre = xcur, fcur
+        xpre, fpre, upre = xcur, fcur, ucur
         if abs(scur) > delta:
             xcur += scur
         else:
             xcur += delta if sbis > 0 else -delta
-        fcur = _f(sig, P, mode, d, x_end, xcur, cnt)
-    return xcur
+        fcur, ucur = _f(sig, P, mode, d, x_end, xcur, cnt)
+    return xcur, fcur, ucur
 
 
 @njit(cache=True)
-def _refine_turn(sig, P, d, a, b, cnt):
-    """(the turn in (a, b], the point just before it): Brent's root, reported on the side where d g <= 0,
-    and the point where d g >= 0 that the first-turn proof checks up to (reference.py)."""
-    fa = d * piece_ug(sig, P, a, cnt)[1]
+def _refine_turn(sig, P, d, a, b, ga, gb, ua, ub, cnt):
+    """(the turn in (a, b], the point just before it, g there, u at the turn): Brent's root, reported on the
+    side where d g <= 0, and the point where d g >= 0 that the first-turn proof checks up to (reference.py).
+    g and u at a and b are the caller's (u: nan when not known)."""
+    fa = d * ga
     if fa <= 0:
-        return a, a
+        return a, a, ga, ua
     xtol = 4 * EPS * max(1.0, abs(b))
-    t = brentq(sig, P, 1, d, 0.0, a, b, xtol, 4 * EPS, 200, cnt)
-    if d * piece_ug(sig, P, t, cnt)[1] > 0:
+    t, ft, ut = brentq(sig, P, 1, d, 0.0, a, b, fa, d * gb, ua, ub, xtol, 4 * EPS, 200, cnt)
+    if ft > 0:
         t2 = min(b, t + 2 * (xtol + 4 * EPS * abs(t)))
-        if d * piece_ug(sig, P, t2, cnt)[1] <= 0:
-            return t2, t
-    return t, t
+        u2, g2 = piece_ug(sig, P, t2, cnt)
+        if d * g2 <= 0:
+            return t2, t, d * ft, u2
+    return t, t, d * ft, ut
 
 
 @njit(cache=True)
-def _first_turn(sig, P, d, a, b, ga, gb, tol, h_min, K, lip, cnt, acc):
-    """The first time in (a, b] where d g < -tol, or nan (bisection, left half first).
+def _first_turn(sig, P, d, a, b, ga, gb, ua, ub, tol, h_min, K, lip, cnt, acc, stack):
+    """(the first time in (a, b] where d g < -tol, u there), or (nan, nan) (bisection, left half first).
 
-    ``cnt`` = [closed-form evaluations, isolation evaluations of this chunk]; ``acc[0]`` the error budget.
+    ``cnt`` = [closed-form evaluations, isolation evaluations of this chunk]; ``acc[0]`` the error budget;
+    ``stack`` (256, 6) scratch: a, b, g(a), g(b), u(a), u(b).
     """
-    stack = np.empty((256, 4))
     top = 0
-    stack[0, 0], stack[0, 1], stack[0, 2], stack[0, 3] = a, b, ga, gb
+    stack[0, 0], stack[0, 1], stack[0, 2], stack[0, 3], stack[0, 4], stack[0, 5] = a, b, ga, gb, ua, ub
     top = 1
     codes, offs, sizes, data = sig
     while top > 0:
         top -= 1
-        a, b, ga, gb = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3]
+        a, b, ga, gb, ua, ub = stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3], stack[top, 4], stack[top, 5]
         if _excluded(sig, P, d, a, b, ga, gb, tol):
             continue
         cnt[1] += 1
@@ -234,46 +263,52 @@ def _first_turn(sig, P, d, a, b, ga, gb, tol, h_min, K, lip, cnt, acc):
             hm = max(hm, b - a)
         if d * gb < -tol and b - a > hm and top < 254:
             # a sign change inside: Brent's root t*, proved first when [a, t*] is excluded; else bisect
-            ts, tb = _refine_turn(sig, P, d, a, b, cnt)
-            if ts <= a or _excluded(sig, P, d, a, tb, ga, piece_ug(sig, P, tb, cnt)[1], tol):
-                return ts
+            ts, tb, g_tb, u_ts = _refine_turn(sig, P, d, a, b, ga, gb, ua, ub, cnt)
+            if ts <= a or _excluded(sig, P, d, a, tb, ga, g_tb, tol):
+                return ts, u_ts
         if b - a <= hm or top >= 254:
             if d * gb < -tol:
-                return _refine_turn(sig, P, d, a, b, cnt)[0]
+                ts, tb, g_tb, u_ts = _refine_turn(sig, P, d, a, b, ga, gb, ua, ub, cnt)
+                return ts, u_ts
             lo, hi = r_dbounds(codes, offs, sizes, data, a, b)
             B = max(abs(lo), abs(hi))
             acc[0] += K * lip * B * (b - a) ** 2
             continue
         m = 0.5 * (a + b)
-        gm = piece_ug(sig, P, m, cnt)[1]
-        stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3] = m, b, gm, gb
-        stack[top + 1, 0], stack[top + 1, 1], stack[top + 1, 2], stack[top + 1, 3] = a, m, ga, gm
+        um, gm = piece_ug(sig, P, m, cnt)
+        stack[top, 0], stack[top, 1], stack[top, 2], stack[top, 3], stack[top, 4], stack[top, 5] = m, b, gm, gb, um, ub
+        stack[top + 1, 0], stack[top + 1, 1], stack[top + 1, 2] = a, m, ga
+        stack[top + 1, 3], stack[top + 1, 4], stack[top + 1, 5] = gm, ua, um
         top += 2
-    return np.nan
+    return np.nan, np.nan
 
 
 @njit(cache=True)
-def _integrate_piece(sig, P, d, t, g, t_win, x_end, tol, h_min, h, K, lip, cnt, acc):
-    """Advance on one piece: (event, t_event, u_event, last chunk length)."""
-    a, ga = t, g
+def _integrate_piece(sig, P, d, t, g, t_win, x_end, tol, h_min, h, K, lip, cnt, acc, stack):
+    """Advance on one piece: (event, t_event, u_event, last chunk length).  Each chunk end is evaluated
+    once: its u and g are passed on to the turn search, Brent's brackets and the next chunk."""
+    a, ga, ua = t, g, P[1]
     hh = min(max(h, h_min), t_win - a)
     while True:
         cnt[1] = 0
         b = min(a + hh, t_win)
         ub, gb = piece_ug(sig, P, b, cnt)
-        t_turn = _first_turn(sig, P, d, a, b, ga, gb, tol, h_min, K, lip, cnt, acc)
+        t_turn, u_turn = _first_turn(sig, P, d, a, b, ga, gb, ua, ub, tol, h_min, K, lip, cnt, acc, stack)
         turned = not math.isnan(t_turn)
         t_stop = t_turn if turned else b
-        u_stop = piece_u(sig, P, t_stop, cnt) if turned else ub
+        u_stop = ub
+        if turned:
+            u_stop = u_turn if not math.isnan(u_turn) else piece_u(sig, P, t_stop, cnt)
         if d * (u_stop - x_end) >= 0:
-            t_c = brentq(sig, P, 0, d, x_end, a, t_stop, 4 * EPS * max(1.0, t_stop), 4 * EPS, 100, cnt)
+            t_c = brentq(sig, P, 0, d, x_end, a, t_stop, ua - x_end, u_stop - x_end, ua, u_stop,
+                         4 * EPS * max(1.0, t_stop), 4 * EPS, 100, cnt)[0]
             acc[0] += K * abs(piece_g(sig, P, t_c, x_end)) * 8 * EPS * max(1.0, t_c)
             return PIECE, t_c, x_end, hh
         if turned:
             return TURN, t_turn, u_stop, hh
         if b >= t_win:
             return SIGNAL, t_win, ub, hh
-        a, ga = b, gb
+        a, ga, ua = b, gb, ub
         hh *= 2.0
 
 
@@ -312,6 +347,13 @@ def _grow(a):
 
 
 @njit(cache=True)
+def _grow_cols(a):
+    b = np.empty((a.shape[0], a.shape[1] * 2))
+    b[:, : a.shape[1]] = a
+    return b
+
+
+@njit(cache=True)
 def _modes(d, u, states, x, y, off, n, ls, rs, eng, kink, slope):
     """Each element's mode at the start of a monotone move from u in direction d (mirrored coords)."""
     p = d * u
@@ -346,8 +388,12 @@ def _pass_kinks(d, p, x, y, off, n, ls, rs, eng, kink, slope):
 @njit(cache=True)
 def run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, states0, t_end, h_min_rel,
         max_events, max_evals):
-    """The event loop of ``ReferenceSolver.run``.  Returns (status, points (k, 3) t/u/w, segments (j, 5)
-    t_a/t_b/u_a/w_a/s, events (e, 4) t/kind/u/w, final states, error budget, max flat time, evaluations)."""
+    """The event loop of ``ReferenceSolver.run``.  Returns (status, t, u, w, e = r(t) - w at the points,
+    max |u|, segments (j, 5) t_a/t_b/u_a/w_a/s, events (e, 4) t/kind/u/w, final states, error budget,
+    max flat time, evaluations).
+
+    The arrays go down the loop as ``borrowed`` views (made in ``_run``, whose caller holds every array it is
+    passed for the whole call)."""
     codes, offs, sizes, data = sig
     m = states0.size
     eng = np.zeros(m, dtype=np.bool_)
@@ -357,12 +403,33 @@ def run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, 
     state_s = states0.copy()
     cnt = np.zeros(2, dtype=np.int64)
     acc = np.zeros(1)
-    pts = np.empty((64, 3))
+    P = np.empty(8)
+    stack = np.empty((256, 6))
+    status, pts, segs, evs, max_flat = _run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0,
+                                            t_end, h_min_rel, max_events, max_evals, eng, kink, slope, states,
+                                            state_s, cnt, acc, P, stack)
+    return (status, pts[0].copy(), pts[1].copy(), pts[2].copy(), pts[3].copy(), np.max(np.abs(pts[1])), segs, evs,
+            states, acc[0], max_flat, cnt[0])
+
+
+@njit(cache=True)
+def _run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, t_end, h_min_rel, max_events,
+         max_evals, eng, kink, slope, states, state_s, cnt, acc, P, stack):
+    """``run``'s loop; ``states`` holds the initial states and receives the final ones."""
+    codes, offs, sizes, data = borrowed(sig[0]), borrowed(sig[1]), borrowed(sig[2]), borrowed(sig[3])
+    sig = (codes, offs, sizes, data)
+    windows, weights, x, y, off, n, ls, rs = (borrowed(windows), borrowed(weights), borrowed(x), borrowed(y),
+                                              borrowed(off), borrowed(n), borrowed(ls), borrowed(rs))
+    eng, kink, slope = borrowed(eng), borrowed(kink), borrowed(slope)
+    states, state_s = borrowed(states), borrowed(state_s)
+    cnt, acc, P, stack = borrowed(cnt), borrowed(acc), borrowed(P), borrowed(stack)
+    m = states.size
+    pts = np.empty((4, 64))  # t, u, w, e = r(t) - w (filled at the end)
     segs = np.empty((64, 5))
     evs = np.empty((64, 4))
     npt, nseg, nev = 0, 0, 0
     t, u, w = 0.0, u0, w0
-    pts[0, 0], pts[0, 1], pts[0, 2] = t, u, w
+    pts[0, 0], pts[1, 0], pts[2, 0] = t, u, w
     npt = 1
     h_min = h_min_rel * max(1.0, t_end)
     wi = 0
@@ -375,7 +442,6 @@ def run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, 
     max_flat = 0.0
     flat_since = np.nan
     status = OK
-    P = np.empty(8)
     while t < t_end:
         while windows[wi + 1] <= t:
             wi += 1
@@ -397,9 +463,9 @@ def run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, 
                 evs[nev, 0], evs[nev, 1], evs[nev, 2], evs[nev, 3] = t, REST, u, w
                 nev += 1
                 t = t_win
-                if npt == pts.shape[0]:
-                    pts = _grow(pts)
-                pts[npt, 0], pts[npt, 1], pts[npt, 2] = t, u, w
+                if npt == pts.shape[1]:
+                    pts = _grow_cols(pts)
+                pts[0, npt], pts[1, npt], pts[2, npt] = t, u, w
                 npt += 1
                 continue
             state_s[:] = states
@@ -417,7 +483,7 @@ def run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, 
         P[6] = t_win
         P[7] = np.nextafter(t_win, -np.inf) if math.isfinite(t_win) else t_win
         event, t_new, u_new, last_h = _integrate_piece(sig, P, d, t, rt - w, t_win, x_end, tol, h_min, h, K, lip,
-                                                       cnt, acc)
+                                                       cnt, acc, stack)
         h = max(last_h, h_min)
         if event == TURN and t_new - t_phase <= h_min:
             # degenerate point (e ~ 0 and r' ~ 0): rest for h_min, budget the error
@@ -442,13 +508,13 @@ def run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, 
                 max_flat = max(max_flat, t - flat_since)
                 flat_since = np.nan
         t, u, w = t_new, u_new, w_new
-        if npt == pts.shape[0]:
-            pts = _grow(pts)
-        pts[npt, 0], pts[npt, 1], pts[npt, 2] = t, u, w
+        if npt == pts.shape[1]:
+            pts = _grow_cols(pts)
+        pts[0, npt], pts[1, npt], pts[2, npt] = t, u, w
         npt += 1
         kind = -1
         if event == TURN or event == REST:
-            states = advance_states(state_s, u, x, y, off, n, ls, rs)
+            advance_states(state_s, u, x, y, off, n, ls, rs, states)
             active = False
             kind = event
         elif event == PIECE:
@@ -460,11 +526,11 @@ def run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, 
                 evs[nev, 0], evs[nev, 1], evs[nev, 2], evs[nev, 3] = t, PIECE, u, w
                 nev += 1
                 kind = SIGNAL
-                states = advance_states(state_s, u, x, y, off, n, ls, rs)
+                advance_states(state_s, u, x, y, off, n, ls, rs, states)
                 active = False
         elif t < t_end:
             kind = SIGNAL
-            states = advance_states(state_s, u, x, y, off, n, ls, rs)  # a jump of r may reverse the motion
+            advance_states(state_s, u, x, y, off, n, ls, rs, states)  # a jump of r may reverse the motion
             active = False
         if kind >= 0:
             if nev == evs.shape[0]:
@@ -479,20 +545,32 @@ def run(sig, windows, weights, lin_slope, x, y, off, n, ls, rs, K, lip, u0, w0, 
             status = WORK_CAP
             break
     if active:
-        states = advance_states(state_s, u, x, y, off, n, ls, rs)
+        advance_states(state_s, u, x, y, off, n, ls, rs, states)
     if not math.isnan(flat_since):
         max_flat = max(max_flat, t - flat_since)
-    return status, pts[:npt], segs[:nseg], evs[:nev], states, acc[0], max_flat, cnt[0]
+    for i in range(npt):
+        pts[3, i] = r_eval(codes, offs, sizes, data, pts[0, i]) - pts[2, i]
+    return status, pts[:, :npt], segs[:nseg], evs[:nev], max_flat
 
 
 @njit(cache=True)
 def dense(sig, segs, K, times):
     """(u, w) at each time from the segments' closed forms (``Solution.at``), in one pass."""
     codes, offs, sizes, data = sig
-    k = segs.shape[0]
     u_out = np.empty(times.size)
     w_out = np.empty(times.size)
     starts = segs[:, 0].copy()
+    _dense(sig, segs, K, times, starts, u_out, w_out)
+    return u_out, w_out
+
+
+@njit(cache=True)
+def _dense(sig, segs, K, times, starts, u_out, w_out):
+    """``dense``'s loop on ``borrowed`` views (the caller holds the arrays)."""
+    codes, offs, sizes, data = borrowed(sig[0]), borrowed(sig[1]), borrowed(sig[2]), borrowed(sig[3])
+    segs, times, starts = borrowed(segs), borrowed(times), borrowed(starts)
+    u_out, w_out = borrowed(u_out), borrowed(w_out)
+    k = segs.shape[0]
     for i in range(times.size):
         tt = times[i]
         j = np.searchsorted(starts, tt, side="right") - 1
@@ -508,4 +586,3 @@ def dense(sig, segs, K, times):
             uu = u_a + K * (E - w_a * _phi1(lam, dt))
         u_out[i] = uu
         w_out[i] = w_a + s * (uu - u_a)
-    return u_out, w_out

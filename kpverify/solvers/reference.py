@@ -153,7 +153,7 @@ class ReferenceSolver:
 
     #: bisection evaluations allowed per integration chunk before leaves are accepted with a budget
     MAX_ISOLATION_EVALS = 400
-    #: most events of one solve: 5e6 for the compiled loop (~40 s at ~8 us an event), 2e5 for the Python
+    #: most events of one solve: 5e6 for the compiled loop (~10 s at ~2 us an event), 2e5 for the Python
     #: loop (~40-100 s at 200-500 us an event); docs/errors.md, "Limits"
     MAX_EVENTS = 5_000_000
     MAX_EVENTS_PYTHON = 200_000
@@ -256,13 +256,24 @@ class ReferenceSolver:
         return self._run_python(u0, state0, t_end)
 
     def _run_compiled(self, sig, plays, u0, state0, t_end: float) -> Solution:
-        """The event loop in compiled code (``event_loop.run``): same algorithm, events and budget."""
+        """The event loop in compiled code (``event_loop.run``): same algorithm, events and budget.
+
+        The operator's initial state (for ``state0`` None) and r's windows are memoised on the immutable
+        operator and signal, e = r(t) - w and max |u| come from the kernel: ~10 us of Python a solve."""
         from . import event_loop
 
-        op, r, K = self.op, self.r, self.K
-        state = op.initial_state(u0, state0)
-        states0 = np.array(np.atleast_1d(np.asarray(state, dtype=float)), dtype=float)
-        w0 = float(op.output(state, float(u0)))
+        op, K = self.op, self.K
+        u0 = float(u0)
+        if state0 is None:
+            table = _memo(op, "compiled_initial", dict)
+            key = (u0, math.copysign(1.0, u0))
+            hit = table.get(key)
+            if hit is None:
+                hit = self._initial_arrays(u0, None)
+                _put(table, key, hit)
+            states0, w0 = hit
+        else:
+            states0, w0 = self._initial_arrays(u0, state0)
         arrays = _memo(self.r, "windows_array", dict)
         windows = arrays.get(t_end)
         if windows is None:
@@ -270,28 +281,24 @@ class ReferenceSolver:
             _put(arrays, t_end, windows)
         room = remaining()
         max_evals = -1 if not math.isfinite(room) else max(0, int(room / REFERENCE_EVAL))
-        program = (sig.codes, sig.offsets, sig.sizes, sig.data)
-        status, pts, segs, evs, states, budget, max_flat, nfev = event_loop.run(
-            program, windows, plays.weights, plays.slope, plays.x, plays.y, plays.off, plays.n, plays.ls,
-            plays.rs, float(K), float(self.lipschitz), float(u0), w0, states0, float(t_end), self.h_min_rel,
-            self.max_events, max_evals)
+        program = sig.arrays
+        weights, slope, x, y, off, n, ls, rs = plays.arrays
+        (status, t_arr, u_arr, w_arr, e_arr, u_max, segs, evs, states, budget, max_flat,
+         nfev) = event_loop.run(program, windows, weights, slope, x, y, off, n, ls, rs, float(K), float(self.lipschitz),
+                                u0, w0, states0, float(t_end), self.h_min_rel, self.max_events, max_evals)
         if status == event_loop.TOO_MANY_EVENTS:
             raise ParameterError("t_end", f"a horizon the solver covers within {self.max_events} events", t_end)
+        charge(REFERENCE_EVAL * nfev)  # raises WorkCapExceeded past an active meter's cap
         if status == event_loop.WORK_CAP:
-            charge(REFERENCE_EVAL * nfev)
             raise WorkCapExceeded(f"the reference solver reached the per-case work cap after {nfev} evaluations "
-                                  f"(t = {float(pts[-1, 0]):.6g} of t_end = {t_end:g})")
-        charge(REFERENCE_EVAL * nfev)
-        t_arr, u_arr, w_arr = pts[:, 0].copy(), pts[:, 1].copy(), pts[:, 2].copy()
-        e_arr = np.asarray(r(t_arr)) - w_arr
+                                  f"(t = {float(t_arr[-1]):.6g} of t_end = {t_end:g})")
         amplification = 1.0 + K * self.lipschitz * max_flat
-        err = 10.0 * amplification * budget + 1e-15 * max(1.0, float(np.max(np.abs(u_arr))))
-        u_first = float(u0)
+        err = 10.0 * amplification * budget + 1e-15 * max(1.0, u_max)
 
         def dense(times):
             times = np.ascontiguousarray(times, dtype=float)
             if segs.shape[0] == 0:
-                return np.full(times.shape, u_first), np.full(times.shape, w0)
+                return np.full(times.shape, u0), np.full(times.shape, w0)
             u, w = event_loop.dense(program, segs, float(K), times.ravel())
             return u.reshape(times.shape), w.reshape(times.shape)
 
@@ -300,6 +307,11 @@ class ReferenceSolver:
             final_state=float(states[0]) if plays.scalar else states, events=EventList(evs), nfev=int(nfev),
             _dense=dense, dense_cost=DENSE_POINT,
         )
+
+    def _initial_arrays(self, u0: float, state0):
+        """(states as a float array, w0): the operator's initial state for the compiled loop."""
+        state = self.op.initial_state(u0, state0)
+        return np.array(np.atleast_1d(np.asarray(state, dtype=float)), dtype=float), float(self.op.output(state, u0))
 
     def _run_python(self, u0: float, state0, t_end: float) -> Solution:
         """The event loop in Python: operators or signals without a compiled form (smooth or callable

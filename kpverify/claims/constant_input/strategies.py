@@ -56,6 +56,10 @@ def levels(draw, op, u0: float, state, lo: float = R_MIN, hi: float = R_TOP, res
     return draw(st.sampled_from(cands))
 
 
+#: the segment slopes of ``strategies.slopes`` without the flat ones (built once: see ``strategies.floats_in``)
+_RISING = S.slopes().filter(lambda v: v > 0)
+
+
 @st.composite
 def plateau_plays(draw):
     """Generalized plays whose curves share an interior flat segment at a level c > 0.
@@ -68,13 +72,13 @@ def plateau_plays(draw):
     a = draw(S.floats_in(-3.0, 2.0))
     length = draw(S.floats_in(0.05, 3.0))
     d1, d2 = draw(S.floats_in(0.1, 2.0)), draw(S.floats_in(0.1, 2.0))
-    s1, s2 = draw(S.slopes().filter(lambda v: v > 0)), draw(S.slopes().filter(lambda v: v > 0))
+    s1, s2 = draw(_RISING), draw(_RISING)
     s1 = min(s1, c / d1)  # keep the curve >= 0 on its knots
-    ext = draw(st.sampled_from(["constant", "linear"]))
+    ext = draw(S.sampled(("constant", "linear")))
     x = [a - d1, a, a + length, a + length + d2]
     y = [c - s1 * d1, c, c, c + s2 * d2]
     left = PiecewiseLinear(x, y, extrapolation=ext)
-    shift = draw(st.sampled_from([0.0, 0.0]) | S.floats_in(0.0, 2.0 * length))
+    shift = draw(S.sampled((0.0, 0.0)) | S.floats_in(0.0, 2.0 * length))
     right = left if shift == 0.0 else PiecewiseLinear([v + shift for v in x], y, extrapolation=ext)
     cover("play:plateau-" + ("single-valued" if shift == 0.0 else "shifted"))
     return GeneralizedPlay(left, right)
@@ -168,7 +172,7 @@ def stability_cases(draw, *, near_rest_only: bool = False, t_end: float = T_END)
     w = float(op.output(op.initial_state(u0, w0), u0))
     if near_rest_only and w == R:
         return None
-    sigma = draw(st.sampled_from([1, -1]))
+    sigma = draw(S.sampled((1, -1)))
     if near_rest_only:
         gap = abs(w - R)
         delta = draw(S.floats_in(1e-9, GAP_FRACTION)) * gap

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 from ..limit_measures import fmt_range
 from .strategies import (INPUT_LO, K_MAX, K_MIN, OMEGA_MAX, PAPER_CASE_ODDS, PAPER_GAINS, R_MIN, R_TOP,
-                         SIGNAL_KINDS, SUM_HI, SUM_LO)
+                         SIGNAL_KINDS, SUM_HI, SUM_LO, TRAIN_AMP_MAX, TRAIN_CASE_ODDS, TRAIN_CASE_ODDS_NUMERICAL,
+                         TRAIN_DECAY_LO, TRAIN_PIECES)
 
 INPUTS = (
     "Lipschitz inputs with lim r = R_inf > 0: constants, ramped steps and piecewise-linear inputs held at R_inf "
@@ -67,11 +68,28 @@ def repaired_statement(g: str) -> str:
     )
 
 
+TRAINS = (
+    f"  Hard cases (one case in {TRAIN_CASE_ODDS}): slowly converging oscillations r = R_inf + a_k sin(...) "
+    f"(SineTrain: |a| <= {TRAIN_AMP_MAX:g}, a_k = a (k+1)^-decay with decay in [{TRAIN_DECAY_LO:g}, 1], "
+    f"frequencies omega (k+1)^-chirp with chirp = decay (a sweep that never decays) or below, omega <= "
+    f"{OMEGA_MAX:g}, 1 or 2 half periods per piece) on plays with a flat exactly at level R_inf on gamma_l, "
+    f"gamma_r or both (swing a fraction of the flat: u drifts along it) or on the other plays with a swing "
+    f"inside the equilibrium interval; horizon {TRAIN_PIECES[0]} to {TRAIN_PIECES[1]} pieces."
+)
+TRAIN_READING = (
+    "  Sine-train inputs never become constant: with eps = sup_{t >= T0} |r - R_inf| (T0 the start of the "
+    "middle piece), H(u)(T0) inside [R_inf - eps, R_inf + eps] (checked with the error estimate; undecided "
+    "otherwise) stays there, so u(t) lies in O(eps) = [u_L(R_inf - eps), u_R(R_inf + eps)] for all t >= T0, "
+    "and O(eps) shrinks to [u_L, u_R] as eps -> 0.  Measured: how far the computed u on [T0, T] leaves "
+    "O(eps), i.e. its distance from [u_L, u_R] beyond the proven allowance O(eps) \\ [u_L, u_R].  A late "
+    "range that stays wide (>= a quarter of the swing 2 K |a|/omega in both halves of [T0, T]) with H(u) nearly "
+    "fixed while the train's swing does not decay is counted as an interval omega-limit."
+)
 REPAIRED_LEVEL_INSIDE = "inf gamma_l < R_inf < sup gamma_r"
 LEVEL_INSIDE = "inf Gamma_l < R_inf < sup Gamma_r"
 LIMIT_REPAIRED = {
     "statement": repaired_statement("gamma"),
-    "hypotheses": HYPOTHESES + f"  Only {REPAIRED_LEVEL_INSIDE}.",
+    "hypotheses": HYPOTHESES + f"  Only {REPAIRED_LEVEL_INSIDE}." + TRAINS,
     "rationale": (
         "The as-stated set equality cannot hold unless u1 = u2 (an omega-limit set of a bounded continuous "
         "trajectory is connected), and it fails even then for eventually-constant inputs that end at rest "
@@ -85,16 +103,20 @@ LIMIT_REPAIRED = {
     ),
     "reading": (
         "omega(u) decided by proof as for the as-stated claim; the distance of its point to [u_L, u_R] is "
-        "measured (infinity when u provably drifts)."
+        "measured (infinity when u provably drifts)." + TRAIN_READING
     ),
-    "quantity": "distance of omega(u) from [u_L, u_R] (inf if omega(u) is empty)",
+    "quantity": "distance of omega(u) from [u_L, u_R] (inf if omega(u) is empty); for sine trains, the "
+                "distance of u on [T0, T] from the band enclosure O(eps)",
 }
 LIMIT_NUMERICAL_REPAIRED = {
     "paper_ref": "Convergent-input theorem, numerical section's models "
                  "(repairs convergent-input-limit.numerical-section)",
     "statement": repaired_statement("Gamma") + "  (Gamma_l, Gamma_r: the summed boundary curves of the "
                                                "vector-memory model.)",
-    "hypotheses": NUMERICAL_HYPOTHESES + f"  Only {LEVEL_INSIDE}.",
+    "hypotheses": NUMERICAL_HYPOTHESES + f"  Only {LEVEL_INSIDE}." + TRAINS.replace(
+        f"one case in {TRAIN_CASE_ODDS})", f"one case in {TRAIN_CASE_ODDS_NUMERICAL})").replace(
+        "on plays with a flat exactly at level R_inf on gamma_l, gamma_r or both (swing a fraction of the flat: "
+        "u drifts along it) or on the other plays with a swing inside the equilibrium interval", "on the models"),
     "rationale": (
         "Repairs convergent-input-limit.numerical-section the same way as the scalar repair: with vector memory "
         "the limit depends on every element's state, but every rest point has Gamma_r(u) <= R_inf <= "

@@ -13,11 +13,12 @@ from hypothesis import strategies as st
 
 from ... import strategies as S
 from ...coverage import cover
-from ...curves import curve_levels
-from ...dynamics import boundary_pair, burst_tail_start, constant_after, constant_input_limit
-from ...operators import MSMAModel
+from ...curves import PiecewiseLinear, curve_levels, level_set
+from ...dynamics import (boundary_pair, burst_tail_start, constant_after, constant_input_limit,
+                         equilibrium_interval)
+from ...operators import GeneralizedPlay, MSMAModel
 from ...scenario import Scenario
-from ...signals import Constant, PiecewiseLinearSignal, SaturatingBurst, Step, Sum
+from ...signals import Constant, PiecewiseLinearSignal, SaturatingBurst, SineTrain, Step, Sum
 from ..constant_input.strategies import K_MAX, K_MIN, R_MIN, R_TOP, T_END, horizon, plateau_plays, scalar_plays
 
 #: steps and eventually-constant piecewise-linear inputs: values in [INPUT_LO, R_TOP] before the limit,
@@ -116,16 +117,20 @@ def paper_fig4_case(K: float) -> Scenario:
 
 
 @st.composite
-def convergent_input_cases(draw, *, numerical: bool = False, plateaus: bool = False):
+def convergent_input_cases(draw, *, numerical: bool = False, plateaus: bool = False, trains: bool = False):
     """Scenarios with a convergent input, an operator, K and an admissible initial state.
 
-    ``plateaus``: half the operators are ``plateau_plays`` with R_inf at their shared flat level.
+    ``plateaus``: half the operators are ``plateau_plays`` with R_inf at their shared flat level;
+    ``trains``: one case in TRAIN_CASE_ODDS is a slowly converging oscillation (``train_cases``).
     """
     R_inf = None
     if numerical:
         if draw(st.integers(0, PAPER_CASE_ODDS - 1)) == 0:
             cover("case:paper-fig4")
             return paper_fig4_case(draw(st.sampled_from(list(PAPER_GAINS))))
+    if trains and draw(st.integers(0, (TRAIN_CASE_ODDS_NUMERICAL if numerical else TRAIN_CASE_ODDS) - 1)) == 0:
+        return draw(train_cases(numerical=numerical))
+    if numerical:
         op = draw(S.numerical_section_operators())
         u0 = draw(S.floats_in(-1.0, 12.0) if isinstance(op, MSMAModel) else S.floats_in(-4.0, 4.0))
         w0 = draw(S.vector_states(op, u0))
@@ -144,4 +149,153 @@ def convergent_input_cases(draw, *, numerical: bool = False, plateaus: bool = Fa
     t_end = _horizon(op, r, K)
     if constant_after(r) == 0.0 and not getattr(op, "is_piecewise_linear", True):
         t_end = horizon(op, K, [constant_input_limit(op, R_inf, u0, w0)], T_END)
+    return Scenario.make(op, r, K=K, u0=u0, w0=w0, t_end=t_end)
+
+
+# --- hard cases: slowly converging oscillations and flats at level R_inf ------------------------------
+#: sine trains (kpverify.signals.SineTrain): |amplitude| <= TRAIN_AMP_MAX, omega in [TRAIN_OMEGA_LO, OMEGA_MAX],
+#: decay in [TRAIN_DECAY_LO, 1], chirp in [0, decay], 1 or 2 half periods per piece, horizons of
+#: TRAIN_PIECES pieces (the omega-limit is judged on the second half of them)
+TRAIN_AMP_MAX = 0.5
+TRAIN_OMEGA_LO = 0.05
+TRAIN_DECAY_LO = 0.25
+TRAIN_PIECES = (16, 40)
+#: one case in TRAIN_CASE_ODDS of the repaired claims is a sine-train case (``train_cases``); one in
+#: TRAIN_CASE_ODDS_NUMERICAL for the numerical section's models (costlier, and fewer decided)
+TRAIN_CASE_ODDS = 3
+TRAIN_CASE_ODDS_NUMERICAL = 6
+#: the kinds of sine-train case (``train_cases``), equally likely
+TRAIN_KINDS = ("flat-sweep", "band-sweep", "decaying")
+
+
+@st.composite
+def flat_plays(draw, c: float):
+    """Generalized plays with a flat segment exactly at level c on gamma_l, on gamma_r or on both.
+
+    A base curve rises to c at a, stays at c on [a, a + length], rises again.  "left": gamma_l is the
+    base, gamma_r the base shifted right by s >= 0 and lowered by drop in (0, top - c); "right":
+    gamma_r is the base, gamma_l the base shifted left and raised by lift in (0, c - bottom); "both":
+    gamma_r the base shifted right by s (a shared plateau at c).  inf gamma_l < c < sup gamma_r always.
+    """
+    a = draw(S.floats_in(-3.0, 2.0))
+    length = draw(S.floats_in(0.2, 4.0))
+    d1, d2 = draw(S.floats_in(0.1, 2.0)), draw(S.floats_in(0.1, 2.0))
+    s1, s2 = draw(S.floats_in(0.05, 3.0)), draw(S.floats_in(0.05, 3.0))
+    s1 = min(s1, c / d1)  # the base stays >= 0 on its knots
+    ext = draw(st.sampled_from(["constant", "linear"]))
+    x = [a - d1, a, a + length, a + length + d2]
+    y = [c - s1 * d1, c, c, c + s2 * d2]
+    which = draw(st.sampled_from(["left", "right", "both"]))
+    shift = draw(S.floats_in(0.0, 2.0))
+    base = PiecewiseLinear(x, y, extrapolation=ext)
+    if which == "left":
+        drop = draw(S.floats_in(0.05, 0.95)) * s2 * d2
+        left, right = base, PiecewiseLinear([v + shift for v in x], [v - drop for v in y], extrapolation=ext)
+    elif which == "right":
+        lift = draw(S.floats_in(0.05, 0.95)) * s1 * d1
+        left, right = PiecewiseLinear([v - shift for v in x], [v + lift for v in y], extrapolation=ext), base
+    else:
+        shift = min(shift, 0.5 * length)
+        left, right = base, PiecewiseLinear([v + shift for v in x], y, extrapolation=ext)
+    cover(f"play:flat-at-R_inf-{which}")
+    return GeneralizedPlay(left, right)
+
+
+def flat_at(op, R: float):
+    """The flat segments of the boundary curves exactly at level R: [(curve name, lo, hi)].
+
+    A level set {curve = R} longer than 1e-9 (relative) whose midpoint evaluates to R exactly (a
+    crossing's level set is a point, up to the rounding of its ends).
+    """
+    left, right = boundary_pair(op)
+    out = []
+    for name, curve in (("gamma_l", left), ("gamma_r", right)):
+        ls = level_set(curve, R)
+        if ls is None:
+            continue
+        lo, hi = float(ls[0]), float(ls[1])
+        if not hi - lo > 1e-9 * max(1.0, abs(lo), abs(hi)):
+            continue
+        mid = 0.5 * (lo + hi) if math.isfinite(lo) and math.isfinite(hi) else (lo + 1.0 if math.isfinite(lo)
+                                                                                 else hi - 1.0)
+        if math.isfinite(mid) and float(curve(mid)) == R:
+            out.append((name, lo, hi))
+    return out
+
+
+@st.composite
+def sine_trains(draw, R_inf: float, swing: float | None, K: float, sweeping: bool, a_max: float = TRAIN_AMP_MAX):
+    """SineTrain(R_inf, a, omega, decay, chirp, m) whose half-period swing K int|r - R_inf| is ``swing``.
+
+    ``sweeping``: chirp = decay, so the swing 2 K a/omega stays constant while a -> 0 (the solution
+    can sweep an interval forever); otherwise chirp in [0, decay) and the swing shrinks to 0.
+    |a| <= a_max (<= TRAIN_AMP_MAX); omega in [TRAIN_OMEGA_LO, OMEGA_MAX] (the swing is met within them).
+    """
+    a_max = min(a_max, TRAIN_AMP_MAX)
+    m = draw(st.sampled_from([1, 1, 2]))
+    decay = draw(S.floats_in(TRAIN_DECAY_LO, 1.0))
+    omega = draw(S.floats_in(0.2, 4.0))
+    if swing is None:
+        a = draw(S.floats_in(min(0.01, 0.5 * a_max), a_max))
+    else:
+        a = 0.5 * swing * omega / K  # swing = 2 K a / omega
+        if a > a_max:
+            omega = min(OMEGA_MAX, max(TRAIN_OMEGA_LO, 2.0 * K * a_max / swing))
+            a = min(a_max, 0.5 * swing * omega / K)
+        a = max(a, 1e-6)
+    a *= draw(st.sampled_from([1.0, -1.0]))
+    chirp = decay if sweeping else draw(st.sampled_from([0.0, 0.5])) * decay
+    return SineTrain(R_inf, a, omega, decay, chirp, m)
+
+
+@st.composite
+def train_cases(draw, *, numerical: bool = False):
+    """Cases with a slowly converging oscillation r = R_inf + a_k sin(...) (``SineTrain``).
+
+    "flat-sweep": a play with a flat exactly at R_inf (``flat_plays``), half the time started on the
+    flat with w0 = R_inf, and a sweeping train whose swing is a fraction of the flat (omega(u) is an
+    interval along the flat); "band-sweep": a piecewise-linear play or a numerical model, R_inf from
+    ``limit_levels``, a sweeping train whose swing is a fraction of the equilibrium interval at R_inf (an
+    oscillation inside the band); "decaying": a train whose swing shrinks to 0.  Horizon: TRAIN_PIECES pieces.
+    """
+    kind = draw(st.sampled_from(TRAIN_KINDS))
+    cover(f"signal:convergent-sine-train-{kind}")
+    K = draw(S.gains(K_MIN, K_MAX))
+    if numerical:
+        op = draw(S.numerical_section_operators())
+        u0 = draw(S.floats_in(-1.0, 12.0) if isinstance(op, MSMAModel) else S.floats_in(-4.0, 4.0))
+        w0 = draw(S.vector_states(op, u0))
+        R_inf = draw(limit_levels(op, u0, w0))
+    elif kind == "flat-sweep":
+        R_inf = draw(S.floats_in(0.2, 2.5))
+        op = draw(flat_plays(R_inf))
+        flats = flat_at(op, R_inf)
+        lo, hi = flats[0][1], flats[0][2]
+        if draw(st.booleans()):
+            u0 = draw(S.floats_in(lo, hi))
+            w0 = R_inf if op.admissible_interval(u0)[0] <= R_inf <= op.admissible_interval(u0)[1] else None
+            cover("initial:on-the-flat")
+        else:
+            u0 = draw(S.floats_in(-6.0, 6.0))
+            w0 = None
+        if w0 is None:
+            w0 = draw(S.admissible_states(op, u0))
+    else:
+        op = draw(st.one_of(S.generalized_plays(), plateau_plays()))
+        u0 = draw(S.floats_in(-6.0, 6.0))
+        w0 = draw(S.admissible_states(op, u0))
+        R_inf = draw(limit_levels(op, u0, w0))
+    swing = None
+    if kind == "flat-sweep" and not numerical:
+        swing = draw(S.floats_in(0.05, 0.9)) * (flats[0][2] - flats[0][1])
+    elif kind == "band-sweep":
+        band = equilibrium_interval(op, R_inf)
+        width = band[1] - band[0] if band is not None else math.nan
+        swing = draw(S.floats_in(0.05, 0.9)) * width if math.isfinite(width) and width > 0 else \
+            draw(S.floats_in(0.05, 2.0))
+    left, right = boundary_pair(op)
+    gap = min(R_inf - left.range.inf, right.range.sup - R_inf)  # keeps O(eps) bounded: R_inf +- a in range
+    a_max = 0.9 * gap if math.isfinite(gap) and gap > 0 else TRAIN_AMP_MAX
+    r = draw(sine_trains(R_inf, swing, K, sweeping=kind != "decaying", a_max=a_max))
+    t_end = r.piece_start(draw(st.integers(*TRAIN_PIECES)))
     return Scenario.make(op, r, K=K, u0=u0, w0=w0, t_end=t_end)

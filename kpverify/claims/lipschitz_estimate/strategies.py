@@ -61,6 +61,10 @@ def _shifted(curve: PiecewiseLinear, dx: float, dy: float) -> PiecewiseLinear:
     return PiecewiseLinear(curve.x + dx, curve.y + dy, extrapolation=curve.extrapolation)
 
 
+#: 0 exactly, or a float in [0, 1] (built once: see ``strategies.floats_in``)
+_ZERO_OR_UNIT = st.just(0.0) | S.floats_in(0.0, 1.0)
+
+
 @st.composite
 def steep_plays(draw):
     """Generalized plays whose curves approximate non-Lipschitz continuous ones (sqrt cusp, near-jumps).
@@ -68,10 +72,10 @@ def steep_plays(draw):
     gamma_l(x) = f(x + a) + g, gamma_r(x) = f(x - a) with a, g >= 0 (so gamma_r <= gamma_l;
     a = g = 0 gives gamma_r = gamma_l).
     """
-    kind = draw(st.sampled_from(["sqrt", "jump", "staircase"]))
+    kind = draw(S.sampled(("sqrt", "jump", "staircase")))
     if kind == "sqrt":
         f = sqrt_proxy(draw(S.floats_in(*SQRT_SCALE)), draw(S.floats_in(-2.0, 2.0)), draw(S.floats_in(-1.0, 1.0)),
-                       draw(st.sampled_from(["linear", "constant"])))
+                       draw(S.sampled(("linear", "constant"))))
         cover("curve:sqrt-proxy(slope<=2e4)")
     else:
         n_jumps = 1 if kind == "jump" else draw(st.integers(2, 4))
@@ -88,8 +92,8 @@ def steep_plays(draw):
             y += height
         f = PiecewiseLinear(xs, ys)
         cover(f"curve:near-jump({kind})")
-    a = draw(st.just(0.0) | S.floats_in(0.0, 1.0))
-    g = draw(st.just(0.0) | S.floats_in(0.0, 1.0))
+    a = draw(_ZERO_OR_UNIT)
+    g = draw(_ZERO_OR_UNIT)
     if a == 0 and g == 0:
         cover("pair:gamma_r=gamma_l")
     return GeneralizedPlay(_shifted(f, -a, g), _shifted(f, a, 0.0))
@@ -164,13 +168,13 @@ def _knots_of(op) -> np.ndarray:
 def input_pair(draw, op, center_lo: float, center_hi: float, n_max: int = MAX_SAMPLES, allow_equal: bool = True):
     """(t, u1, u2): a common grid and two piecewise-linear inputs of many relative shapes."""
     n = draw(st.integers(2, n_max))
-    dt = draw(st.lists(S.floats_in(*DT), min_size=n - 1, max_size=n - 1))
+    dt = draw(S.fixed_lists(S.floats_in(*DT), n - 1))
     t = np.concatenate([[0.0], np.cumsum(dt)])
     amp = 10.0 ** draw(S.floats_in(*AMPLITUDE_EXP))
     cover("input:amplitude-" + ("small" if amp < 0.05 else "large" if amp > 2 else "moderate"))
     c = draw(S.floats_in(center_lo, center_hi))
-    b = np.asarray(draw(st.lists(S.floats_in(-1.0, 1.0), min_size=n, max_size=n)))
-    shape = draw(st.sampled_from(["random", "decaying-oscillation", "monotone"]))
+    b = np.asarray(draw(S.fixed_lists(S.floats_in(-1.0, 1.0), n)))
+    shape = draw(S.sampled(("random", "decaying-oscillation", "monotone")))
     cover(f"input:{shape}")
     k = np.arange(n)
     if shape == "decaying-oscillation":
@@ -191,23 +195,23 @@ def input_pair(draw, op, center_lo: float, center_hi: float, n_max: int = MAX_SA
     if kind == "equal":
         u2 = u1.copy()
     elif kind == "shift":
-        u2 = u1 + draw(st.sampled_from([-1.0, 1.0])) * 10.0 ** draw(S.floats_in(-4.0, 0.5))
+        u2 = u1 + draw(S.sampled((-1.0, 1.0))) * 10.0 ** draw(S.floats_in(-4.0, 0.5))
     elif kind == "partial":
         a = draw(st.integers(0, n - 1))
         z = draw(st.integers(a, n - 1))
         d = 10.0 ** draw(S.floats_in(-4.0, 0.5))
         u2 = u1.copy()
-        u2[a:z + 1] += d * np.asarray(draw(st.lists(S.floats_in(-1.0, 1.0), min_size=z - a + 1, max_size=z - a + 1)))
+        u2[a:z + 1] += d * np.asarray(draw(S.fixed_lists(S.floats_in(-1.0, 1.0), z - a + 1)))
     elif kind == "diverge":  # equal up to a sample, then drifting apart monotonically
         a = draw(st.integers(0, n - 1))
-        d = draw(st.sampled_from([-1.0, 1.0])) * 10.0 ** draw(S.floats_in(-4.0, 0.5))
+        d = draw(S.sampled((-1.0, 1.0))) * 10.0 ** draw(S.floats_in(-4.0, 0.5))
         ramp = np.clip(k - a, 0, None) / max(n - 1 - a, 1)
         u2 = u1 + d * ramp
     elif kind == "perturbed":
         d = 10.0 ** draw(S.floats_in(-6.0, 0.0))
-        u2 = u1 + d * np.asarray(draw(st.lists(S.floats_in(-1.0, 1.0), min_size=n, max_size=n)))
+        u2 = u1 + d * np.asarray(draw(S.fixed_lists(S.floats_in(-1.0, 1.0), n)))
     elif kind == "independent":
-        u2 = c + amp * np.asarray(draw(st.lists(S.floats_in(-1.0, 1.0), min_size=n, max_size=n)))
+        u2 = c + amp * np.asarray(draw(S.fixed_lists(S.floats_in(-1.0, 1.0), n)))
     else:
         u2 = c + draw(S.floats_in(0.0, 2.0)) * (u1 - c)
     return t, u1, u2
@@ -244,7 +248,7 @@ def _state(draw, op, u0, mode: str):
     """An initial state: admissible at u0, or (mode 'any') possibly outside [gamma_r(u0), gamma_l(u0)]."""
     w = draw(S.admissible_states(op, u0))
     if mode == "any" and draw(st.booleans()):
-        offsets = st.lists(S.floats_in(-STATE_OFFSET, STATE_OFFSET), min_size=np.size(w), max_size=np.size(w))
+        offsets = S.fixed_lists(S.floats_in(-STATE_OFFSET, STATE_OFFSET), np.size(w))
         off = np.asarray(draw(offsets))
         w = (w + off) if np.ndim(w) else float(w + off[0])
         cover("state:non-admissible")
@@ -274,6 +278,6 @@ def operator_cases(draw, ops, *, center=CENTER, states: str = "admissible"):
         w02 = w01
         cover("state:equal")
     else:
-        how = draw(st.sampled_from(["own", "same-projected"]))
+        how = draw(S.sampled(("own", "same-projected")))
         w02 = _state(draw, op, u2[0], states) if how == "own" else _project(op, u2[0], w01)
     return OperatorCase(op.to_dict(), t, u1, u2, w01, w02, win, _built=op)

@@ -4,7 +4,8 @@ Fig. 3 (``fig3``): a step converges as the constant-input theorem (Theorem 3.4) 
 K s; Fig. 4 (``fig4``): e -> 0 for convergent inputs (Theorem 3.5); Fig. 5 (``fig5``): the
 steady-state max|e| against frequency and gain, compared with a linear high-pass.  The paper's
 identified MSMA model is unpublished, so every claim is tested on the ILLUSTRATIVE MSMA-like model
-family (``models``); verdicts speak of that family.  The mathematics: docs/claims/numerical_section.md.
+family (``models``); verdicts speak of that family.  ``family`` decides each sentence over a wider family
+of plausible models (``survey``, ``claim.family_survey()``).  The mathematics: docs/claims/numerical_section.md.
 """
 
 from .fig3 import Fig3ExponentialConvergence

@@ -97,6 +97,12 @@ class Fig3ExponentialConvergence(Claim):
     #: the quick profile decides all of its 30 cases
     min_decided = 25
 
+    def family_survey(self, models=None) -> dict:
+        """The claim's sentence decided over the MSMA-like model family (``family.claim_family_survey``)."""
+        from .family import claim_family_survey
+
+        return claim_family_survey(self.id, models)
+
     def cases(self):
         return fig3_cases().filter(lambda c: c is not None)
 

@@ -26,6 +26,24 @@ def _grid_hz(r):
     return None
 
 
+def peak_time(orbit, r) -> float:
+    """The time at which the steady-state max|e| first occurs on the problem's own trajectory from t = 0.
+
+    ``orbit.t_max`` is the phase within the orbit, which starts after ``orbit.periods`` periods of the
+    Poincare iteration from the initial state (``dynamics.steady_state``): the real time is
+    periods * T + t_max (arXiv:2603.03891, Fig. 5: max|e| "in steady state").
+    """
+    return float(orbit.periods) * float(r.period) + float(orbit.t_max)
+
+
+def _orbit_details(orbit, r) -> dict:
+    """The orbit's JSON plus its start time and the real time of its max|e| (its "t_max" stays the phase)."""
+    d = orbit.to_dict()
+    d["t_start"] = float(orbit.periods) * float(r.period)
+    d["t_max_abs_e"] = peak_time(orbit, r)
+    return d
+
+
 def _problem_violations(problem) -> list[str]:
     """The Fig. 5 hypotheses one problem fails (model, input, gain, initial state)."""
     op, r = problem.build()
@@ -73,6 +91,12 @@ class _Fig5Base(Claim):
     statement = T.FIG5_STATEMENT
     hypotheses = T.FIG5_HYPOTHESES
 
+    def family_survey(self, models=None) -> dict:
+        """The claim's sentence decided over the MSMA-like model family (``family.claim_family_survey``)."""
+        from .family import claim_family_survey
+
+        return claim_family_survey(self.id, models)
+
 
 class Fig5MonotoneInFrequency(_Fig5Base):
     id = "fig5-monotone-in-frequency"
@@ -91,11 +115,12 @@ class Fig5MonotoneInFrequency(_Fig5Base):
         _, r2 = pair.partner.build()
         o2 = established_orbit(pair.partner, method, "f2")
         cover("fig5:decided")
+        # the plot and recording show the first problem (f1, the larger max|e| of a violation): its peak time
         return Evaluation(o1.M - o2.M, 0.0, error_estimate=o1.err + o2.err, scale=abs(r1.amplitude),
-                          t_violation=o1.t_max,
+                          t_violation=peak_time(o1, r1),
                           details={"f1": _hz(r1), "f2": _hz(r2), "K": pair.first.K, "A0": r1.offset,
-                                   "A": r1.amplitude, "M1": o1.M, "M2": o2.M, "orbit1": o1.to_dict(),
-                                   "orbit2": o2.to_dict()})
+                                   "A": r1.amplitude, "M1": o1.M, "M2": o2.M, "orbit1": _orbit_details(o1, r1),
+                                   "orbit2": _orbit_details(o2, r2)})
 
     def violated_hypotheses(self, case) -> list[str]:
         return _pair_violations(case, "K")
@@ -117,11 +142,13 @@ class Fig5MonotoneInGain(_Fig5Base):
         o1 = established_orbit(pair.first, method, "K1")
         o2 = established_orbit(pair.partner, method, "K2")
         cover("fig5:decided")
+        # the plot and recording show the first problem (K1): t_violation is its peak time on its own
+        # trajectory; the partner's (K2, the larger max|e| of a violation) is details["orbit2"]["t_max_abs_e"]
         return Evaluation(o2.M - o1.M, 0.0, error_estimate=o1.err + o2.err, scale=abs(r.amplitude),
-                          t_violation=o2.t_max,
+                          t_violation=peak_time(o1, r),
                           details={"f": _hz(r), "K1": pair.first.K, "K2": float(pair.partner.K), "A0": r.offset,
-                                   "A": r.amplitude, "M1": o1.M, "M2": o2.M, "orbit1": o1.to_dict(),
-                                   "orbit2": o2.to_dict()})
+                                   "A": r.amplitude, "M1": o1.M, "M2": o2.M, "orbit1": _orbit_details(o1, r),
+                                   "orbit2": _orbit_details(o2, r)})
 
     def violated_hypotheses(self, case) -> list[str]:
         return _pair_violations(case, "f")
@@ -140,9 +167,10 @@ class Fig5BelowAmplitude(_Fig5Base):
         _, r = case.build()
         o = established_orbit(case, method, "orbit")
         cover("fig5:decided")
-        return Evaluation(o.M, abs(r.amplitude), error_estimate=o.err, scale=abs(r.amplitude), t_violation=o.t_max,
+        return Evaluation(o.M, abs(r.amplitude), error_estimate=o.err, scale=abs(r.amplitude),
+                          t_violation=peak_time(o, r),
                           details={"f": _hz(r), "K": case.K, "A0": r.offset, "A": r.amplitude,
-                                   "orbit": o.to_dict()})
+                                   "orbit": _orbit_details(o, r)})
 
     def violated_hypotheses(self, case) -> list[str]:
         return _problem_violations(case)

@@ -25,6 +25,9 @@ def fmt_set(values) -> str:
 ILLUSTRATIVE = (
     "The paper's identified MSMA model is unpublished: the verdict is about the ILLUSTRATIVE MSMA-like "
     f"model MSMAModel() ({model_text(DEFAULT_MODEL)}) and its perturbations, not about the paper's model.  "
+    "The audit also decides the sentence over a family of plausible models (three saturated plays, single "
+    "saturated plays, Prandtl-Ishlinskii with and without a linear part): audit.json 'family', "
+    "docs/claims/numerical_section.md.  "
 )
 MSMA_FAMILY = (
     "MSMA-like model family (default illustrative MSMAModel, widths/slopes perturbed, widths/slopes/lowers "

@@ -77,7 +77,7 @@ def periodic_signals(lo: float, hi: float):
 def play_operators(draw):
     """Every generalized play the strategies offer: piecewise linear (any kind) or tanh curves."""
     # tanh plays cost ~0.1 s to draw (ordering check on a grid) and much more to solve: 1 draw in 8
-    kind = draw(st.sampled_from(["pl"] * 7 + ["tanh"]))
+    kind = draw(S.sampled(("pl",) * 7 + ("tanh",)))
     if kind == "tanh":
         lo = draw(S.floats_in(-3.0, 1.0))
         return draw(S.smooth_plays(lo, lo + draw(S.floats_in(0.2, 4.0))))
@@ -87,7 +87,7 @@ def play_operators(draw):
 @st.composite
 def single_valued_plays(draw, strict: bool = False):
     """gamma_l = gamma_r = gamma (H a monotone function, no memory); strictly increasing if ``strict``."""
-    kind = draw(st.sampled_from(["pl", "pl", "pl", "tanh"]))
+    kind = draw(S.sampled(("pl", "pl", "pl", "tanh")))
     if kind == "tanh":
         lo = draw(S.floats_in(-3.0, 1.0))
         g = TanhCurve(lo, lo + draw(S.floats_in(0.2, 4.0)), draw(S.floats_in(-2.0, 2.0)), draw(S.floats_in(0.2, 3.0)))
@@ -97,7 +97,7 @@ def single_valued_plays(draw, strict: bool = False):
         x = x[np.concatenate([[True], np.diff(x) >= 1e-3])]
         if x.size < 2:
             x = np.array([-1.0, 1.0])
-        s = np.asarray(draw(st.lists(S.floats_in(*STRICT_SLOPES), min_size=x.size - 1, max_size=x.size - 1)))
+        s = np.asarray(draw(S.fixed_lists(S.floats_in(*STRICT_SLOPES), x.size - 1)))
         y = draw(S.floats_in(-2.0, 2.0)) + np.concatenate([[0.0], np.cumsum(s * np.diff(x))])
         g = PiecewiseLinear(x, y, extrapolation="linear")
         cover("single-valued:strictly-increasing-pl")
@@ -206,7 +206,7 @@ def after_a_peak(op, r):
 def subharmonic_family(draw, horizon=iteration_horizon):
     """Wide-band settings (RHO_SUBHARMONIC) from the state just after a positive peak, or any state."""
     op, r, K = draw(wide_band_setting(*RHO_SUBHARMONIC))
-    if draw(st.sampled_from([True, True, False])):
+    if draw(S.sampled((True, True, False))):
         x = after_a_peak(op, r)
         cover("state:after-a-peak")
     else:
@@ -221,7 +221,7 @@ def frozen_candidate(draw, op, r, K):
     if fr is None:
         return draw(st.none())
     lo, hi, m = fr
-    where = draw(st.sampled_from(["low-edge", "high-edge", "inside"]))
+    where = draw(S.sampled(("low-edge", "high-edge", "inside")))
     cover(f"candidate:frozen-{where}")
     u0 = lo if where == "low-edge" else hi if where == "high-edge" else lo + (hi - lo) * draw(S.floats_in(0.0, 1.0))
     return float(u0), m
@@ -292,15 +292,15 @@ def candidate_pairs(draw, settings):
 def perturbed_state(draw, op, x_p, u_range=U0_RANGE):
     """A second initial state: same u with another memory, a small perturbation, or anything."""
     u_p, w_p = x_p
-    kind = draw(st.sampled_from(["same-u", "near", "any"]))
+    kind = draw(S.sampled(("same-u", "near", "any")))
     cover(f"perturbation:{kind}")
     if kind == "any":
         return draw(admissible_point(op, u_range))
     if kind == "same-u":
         return u_p, draw(S.admissible_states(op, u_p))
     delta = float(10.0 ** draw(S.floats_in(*DELTA_EXP)))
-    u = u_p + delta * draw(st.sampled_from([-1.0, 0.0, 1.0]))
-    dw = delta * draw(st.sampled_from([-1.0, 0.0, 1.0]))
+    u = u_p + delta * draw(S.sampled((-1.0, 0.0, 1.0)))
+    dw = delta * draw(S.sampled((-1.0, 0.0, 1.0)))
     if op.scalar_memory:
         lo, hi = op.admissible_interval(u)
         return u, float(min(max(w_p + dw, lo), hi))
