@@ -81,13 +81,10 @@ class ReportEntry:
 
 
 def family_words(family: dict) -> str:
-    """'model-dependent: fails on 28 of 31 models' -> the short form for a table cell."""
-    n, k = family.get("models_tested", 0), family.get("models_violating", 0)
-    if k == 0:
-        return f"holds on all {n} family models"
-    if k == n:
-        return f"fails on all {n} family models"
-    return f"model-dependent: fails on {k} of {n} family models"
+    """The family verdict without its region, for a table cell ('model-dependent: fails on 28 of 31 models')."""
+    from .claims.numerical_section.family import verdict_words
+
+    return verdict_words(family.get("models_tested", 0), family.get("models_violating", 0))
 
 
 def _record(entry: ReportEntry, records: dict):
@@ -106,7 +103,7 @@ def _verdict_cell(entry: ReportEntry) -> str:
     r = entry.result
     text = f"**{r.verdict}**" if r.verdict == "refuted" else r.verdict
     if entry.family:
-        text += f" (illustrative model); {family_words(entry.family)}"
+        text += f" (illustrative model); over the model family: {family_words(entry.family)}"
     return text + (" (error)" if entry.error else "")
 
 

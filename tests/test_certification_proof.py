@@ -20,8 +20,9 @@ def test_a_proof_that_merely_fails_leaves_the_float_agreement_standing():
 
 
 def test_a_float_violation_within_its_error_of_the_enclosure_is_not_contradicted():
-    near = Certificate(True, 1.0 + 5e-6, 1.0, 1e-6, 1e-6, 1e5, ("reference", "euler"))
-    assert not contradicts({"violation_enclosure": [0.99, 1.0]}, near)
+    near = Certificate(True, 1.0 + 5e-6, 1.0 + 5e-6, 1e-6, 1e-6, 1e5, ("reference", "euler"))
+    assert not contradicts({"violation_enclosure": [0.99, 1.0]}, near)  # only the 10 x error margin saves it
+    assert contradicts({"violation_enclosure": [0.99, 1.0 - 6e-6]}, near)
 
 
 def test_a_proof_certifies_what_the_floats_could_not():

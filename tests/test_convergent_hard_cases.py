@@ -111,7 +111,7 @@ def test_train_cases_produce_interval_omega_limits_and_drift_along_flats():
                 assert min(f["hi"], d["late_range"][1]) - max(f["lo"], d["late_range"][0]) > 0
 
     run()
-    assert found["decided"] >= 0.5 * found["cases"] - found["undecided"], found
+    assert found["decided"] >= 0.5 * (found["decided"] + found["undecided"]), found
     assert found["interval"] >= 8 and found["flat"] >= 5, found
     assert min(widths) > 0
 

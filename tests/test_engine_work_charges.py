@@ -6,6 +6,7 @@ wall time does not follow the profiles (arXiv:2603.03891's operator claims are s
 
 from __future__ import annotations
 
+from hypothesis import assume
 from hypothesis import strategies as st
 
 from kpverify import work
@@ -13,25 +14,39 @@ from kpverify.claims.base import Claim, Evaluation
 from kpverify.engine import run_claim
 
 
+#: every draw FreeClaim's strategy makes, the rejected ones included
+DRAWS: list = []
+
+
+@st.composite
+def _even(draw):
+    n = draw(st.integers(0, 10**6))
+    DRAWS.append(n)
+    assume(n % 2 == 0)  # an odd draw is rejected: no case, but a draw
+    return n
+
+
 class FreeClaim(Claim):
-    """Cases cost no solver work; every other draw is rejected by the strategy."""
+    """Cases cost no solver work; every odd draw is rejected by the strategy."""
 
     id = "test-free"
     variant = "as-stated"
 
     def cases(self):
-        return st.integers(0, 10**6).filter(lambda n: n % 2 == 0)
+        return _even()
 
     def evaluate(self, case, method="reference"):
         return Evaluation(0.0, 1.0)
 
 
 def test_a_case_without_solver_work_is_charged_its_draws_and_measurement():
+    DRAWS.clear()
     res = run_claim(FreeClaim(), max_examples=40, seed=3, work_budget=None)
     assert res.verdict == "holds" and res.cases == 40
     draws = (res.work_units - res.cases * work.CASE) / work.DRAW
-    # every draw is charged, the rejected ones too: at least one per case, a whole number of them
-    assert draws >= res.cases and abs(draws - round(draws)) < 1e-9
+    rejected = sum(1 for n in DRAWS if n % 2)
+    # every draw is charged, the rejected ones too
+    assert rejected > 0 and draws == len(DRAWS) == res.cases + rejected
 
 
 def test_the_work_budget_binds_for_claims_that_solve_nothing():

@@ -242,8 +242,15 @@ def test_fig5_pair_claims_mark_the_first_problems_peak():
     ev = freq.evaluate(pair)
     assert ev.violated
     o1 = ev.details["orbit1"]
-    assert ev.t_violation == pytest.approx(o1["periods"] * r1.period + o1["t_max"]) == o1["t_max_abs_e"]
+    assert ev.t_violation == o1["t_max_abs_e"]
     assert ev.details["orbit2"]["t_max_abs_e"] >= ev.details["orbit2"]["t_start"]
+    # on the first problem's own trajectory from t = 0, |e| at t_violation is the steady-state max of its period
+    first = pair.first
+    op, r = first.build()
+    sol = solve(op, r, K=first.K, u0=first.initial.u0, t_end=first.t_end)
+    t = np.linspace(o1["t_start"], o1["t_start"] + r1.period, 100_001)
+    e = np.abs(np.asarray(r(t)) - np.asarray(sol.at(t)[1]))
+    assert t[int(np.argmax(e))] == pytest.approx(ev.t_violation, abs=2e-5)
 
 
 def test_peak_time_helper():

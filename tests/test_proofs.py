@@ -50,8 +50,23 @@ EXPECTED = {
 }
 
 
-#: claims whose quantity is a sup over time of a deviation (two solutions compared along the trajectory)
-SUP_OVER_TIME = ("periodic-contraction", "periodic-stability", "periodic-lyapunov-stability", "monotonicity-step")
+#: claims whose quantity is the largest increase of |u1 - u2| over times s <= t
+LARGEST_INCREASE = ("periodic-contraction", "periodic-stability")
+
+
+def dense_largest_increase(data) -> float:
+    """max over s <= t of |u1 - u2|(t) - |u1 - u2|(s) from the reference solver on 20001 points and its events."""
+    import numpy as np
+
+    from kpverify import solve
+    from kpverify.cases import case_from_dict
+
+    case = case_from_dict(data["case"])
+    op, r = case.build()
+    sols = [solve(op, r, K=case.K, u0=s.u0, w0=s.w0, t_end=case.t_end) for s in (case.initial, case.second)]
+    t = np.unique(np.concatenate([np.linspace(0.0, case.t_end, 20001), *(sol.t for sol in sols)]))
+    d = np.abs(sols[0].at(t)[0] - sols[1].at(t)[0])
+    return float(np.max(d - np.minimum.accumulate(d))) + max(sol.error_estimate for sol in sols)
 
 
 def load(name):
@@ -79,10 +94,11 @@ def _check(name):
         if math.isinf(stored):
             assert lo == math.inf
         else:  # the stored float violation lies in (or just above, for a sup) the enclosure
-            # a sup over time is bounded from below by both: the checker evaluates it at the exact events of
-            # both solutions as well as the grid, so its bound may exceed the float's sampled one a little
-            slack = 1e-2 if data["claim"] in SUP_OVER_TIME else 1e-6
-            assert lo <= stored * (1 + slack) + 1e-9 and stored <= hi * (1 + 1e-6) + 1e-9 + 1e-3 * stored
+            assert stored <= hi * (1 + 1e-6) + 1e-9
+            # the largest increase of |u1 - u2| is a sup over time pairs: the checker's witness pairs and the
+            # claim's sampled ones differ, so its lower bound is held to a dense float evaluation instead
+            bound = dense_largest_increase(data) if data["claim"] in LARGEST_INCREASE else stored
+            assert lo <= bound * (1 + 1e-6) + 1e-9
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
@@ -389,3 +405,19 @@ def test_burst_tail_is_refused_when_not_monotone():
         assert BallSignal(SaturatingBurst(-2.0, 0.1, 4.0, 0.2, 0.1, 0.3, 100.0)).limit_tail() is None
         big = BallSignal(SaturatingBurst(2.0, 50.0, 4.0, 0.2, 0.1, 0.3, 100.0)).limit_tail()
         assert big is not None and float(big[0].mid()) > 0.7  # a bigger burst: the tail starts later
+
+
+def test_the_distance_to_a_set_is_enclosed_where_the_candidates_overlap():
+    """min over overlapping balls: the ball with the smaller midpoint need not contain the minimum."""
+    from kpverify.proofs.obligations import dist_set
+
+    d = dist_set(arb(0), [arb(0.5, 0.01), arb(0.6, 0.7)])
+    assert d.contains(arb(0)) and not d > 0  # the true minimum may be 0: never proved positive
+
+
+def test_a_ramped_step_makes_a_sum_aperiodic():
+    from kpverify.proofs.signals import BallSignal
+    from kpverify.signals import Sine, Step, Sum
+
+    assert BallSignal(Sum([Step(1.0, 0.0, rise=0.5), Sine(0.0, 1.0, 2 * math.pi, 0.0)])).period() is None
+    assert BallSignal(Sum([Step(1.0, 0.0), Sine(0.0, 1.0, 2 * math.pi, 0.0)])).period() is not None

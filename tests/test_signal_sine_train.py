@@ -90,8 +90,9 @@ def test_values_and_derivatives_match_the_definition(r):
         assert float(r(float(t))) == pytest.approx(float(mp.value(t)), abs=1e-14 * (1 + abs(r.offset)))
         scale = abs(r.amplitude) * r.omega
         assert float(r.derivative(float(t))) == pytest.approx(float(mp.deriv(t)), abs=1e-12 * scale)
-    vec = r(ts)
-    assert vec.shape == ts.shape and np.allclose(vec, [r(float(t)) for t in ts], rtol=0, atol=0)
+    vec = r(ts)  # the array path against the definition too
+    assert vec.shape == ts.shape
+    assert np.allclose(vec, [float(mp.value(t)) for t in ts], rtol=0, atol=1e-14 * (1 + abs(r.offset)))
 
 
 @pytest.mark.parametrize("r", TRAINS, ids=str)

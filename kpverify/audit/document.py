@@ -64,14 +64,18 @@ def counterexample_degeneracies(claim, record) -> list:
     from ..cases import case_from_dict
     from ..claims import CLAIMS
     from ..claims.readings import degeneracies
+    from ..errors import KpverifyError
+    from ..scenario import Scenario
 
     strong = CLAIMS.get(f"{claim.id}.strongest")
     if strong is None or getattr(claim, "variant", "") == "strongest":
         return []
+    case = case_from_dict(encode(record)["case"])
+    if not isinstance(case, Scenario):  # a pair of problems (Fig. 5): no strongest variant to compare with
+        return []
     try:
-        case = case_from_dict(encode(record)["case"])
-        return degeneracies(case, strong.avoid) if hasattr(case, "build") and hasattr(case, "initial") else []
-    except Exception:  # noqa: BLE001 - a case this cannot classify is reported without the words
+        return degeneracies(case, strong.avoid)
+    except KpverifyError:  # an operator without boundary curves (the stop): reported without the words
         return []
 
 

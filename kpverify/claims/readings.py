@@ -54,9 +54,6 @@ class Reading:
     #: the claim key the argument rests on: it holds only while that claim holds
     requires: str | None = None
 
-    def to_dict(self) -> dict:
-        return {"term": self.term, "reading": self.name, "text": self.text, "decided_by": self.decided_by}
-
 
 # --------------------------------------------------------------------------- degeneracies
 
@@ -364,5 +361,15 @@ def input_limit(case) -> float:
     return math.nan if lv is None else lv
 
 
-def finite_or_none(x):
-    return None if x is None or not math.isfinite(x) else float(x)
+def u1_u2_readings(as_stated: str) -> list:
+    """The two readings of "u1, u2" in the limit theorems; the as-stated claim decides the first."""
+    return [Reading("u1, u2", LEFT_OUT, "the statement quantifies over all curves: a missing u1 or u2 is left out "
+                    "of the set (an empty set refutes)", decided_by=as_stated, strongest=False),
+            Reading("u1, u2", PRESUMED, "the theorem presumes u1 < u2 exist; otherwise it says nothing")]
+
+
+def h_readings(decided_by: str | None = None) -> list:
+    """The readings "H: any bound" and "H: sup of the curves" of the premises that bound H(u(t)) by H."""
+    return [Reading("H", H_ANY, "H is any constant with 0 <= H(u(t)) <= H", decided_by=decided_by),
+            Reading("H", H_CURVES, "H = sup gamma_l, the sup of the curves' range: the premise ties the input's "
+                    "level to the curves")]

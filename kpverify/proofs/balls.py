@@ -2,8 +2,8 @@
 
 Every number of the checker is a python-flint ``arb`` ball that contains the exact value.
 Floats read from a file enter exactly (``arb(float)`` is exact).  Enclosures leave the checker
-as exact dyadic numbers (mantissa, exponent integers) or outward-rounded floats, never as
-decimal strings (``repr`` does not round-trip a radius).
+as outward-rounded floats (exact binary numbers), never as decimal strings (``repr`` does not
+round-trip a radius).
 """
 
 from __future__ import annotations
@@ -22,22 +22,11 @@ class Unsupported(Exception):
     """A case, curve, signal or claim kind the checker has no rigorous enclosure for."""
 
 
-def ball(x) -> arb:
-    """``x`` (a float, int or arb) as a ball; floats are exact."""
-    return x if isinstance(x, arb) else arb(x)
-
 
 def hull(a: arb, b: arb) -> arb:
     return a.union(b)
 
 
-def pos(x: arb) -> bool:
-    """x > 0 is proved."""
-    return bool(x > 0)
-
-
-def neg(x: arb) -> bool:
-    return bool(x < 0)
 
 
 def sign(x: arb) -> int:
@@ -56,22 +45,12 @@ def exact_eq(a: arb, b: arb) -> bool:
     return a.is_exact() and b.is_exact() and bool(a == b)
 
 
-def lo(x: arb) -> arb:
-    return x.lower()
-
-
-def hi(x: arb) -> arb:
-    return x.upper()
 
 
 def interval(a: arb, b: arb) -> arb:
     """The ball covering [lower(a), upper(b)] (a <= b)."""
     return hull(a.lower(), b.upper())
 
-
-def mid_point(a: arb, b: arb) -> arb:
-    """An exact point between two exact points."""
-    return ((a + b) / 2).mid()
 
 
 def _fraction(x: arb) -> Fraction:
@@ -97,19 +76,6 @@ def to_floats(x: arb) -> tuple[float, float]:
     return _float_down(_fraction(x.lower())), _float_up(_fraction(x.upper()))
 
 
-def dyadic(x: arb) -> dict:
-    """The ball exactly: midpoint m * 2^e and radius rm * 2^re (integers, as JSON-safe strings for m)."""
-    m, e = x.mid().man_exp()
-    rm, re = x.rad().man_exp()
-    return {"mid": [str(int(m)), int(e)], "rad": [str(int(rm)), int(re)]}
-
-
-def from_dyadic(d: dict) -> arb:
-    m, e = int(d["mid"][0]), int(d["mid"][1])
-    rm, re = int(d["rad"][0]), int(d["rad"][1])
-    mid = arb(m) * arb(2) ** e if e >= 0 else arb(m) / arb(2) ** (-e)
-    rad = arb(rm) * arb(2) ** re if re >= 0 else arb(rm) / arb(2) ** (-re)
-    return arb(mid, rad)
 
 
 class precision:
@@ -136,5 +102,9 @@ def amax(values):
     return out
 
 
-def absb(x: arb) -> arb:
-    return abs(x)
+def amin(values):
+    """Ball enclosing min of the balls."""
+    out = values[0]
+    for v in values[1:]:
+        out = out.min(v)
+    return out

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from flint import arb
 
 from ..errors import KpverifyError, ParameterError, ParameterTypeError
-from .balls import NotProved, Unsupported, dyadic, precision, to_floats
+from .balls import NotProved, Unsupported, precision, to_floats
 from .obligations import OBLIGATIONS
 
 STATUSES = ("proved", "not-proved", "unsupported")
@@ -28,7 +28,6 @@ class ProofResult:
     seconds: float = 0.0
     reason: str = ""
     steps: list = field(default_factory=list)
-    exact: dict | None = None  # the violation ball as exact dyadics (mantissa, exponent integers)
 
     @property
     def proved(self) -> bool:
@@ -155,7 +154,7 @@ def _result(v, bits, start, steps) -> ProofResult:
     enc = to_floats(v)
     if v > 0:
         steps.append(f"violation enclosed in [{enc[0]!r}, {enc[1]!r}], strictly above 0")
-        return ProofResult("proved", enc, bits, seconds, "", steps, dyadic(v))
+        return ProofResult("proved", enc, bits, seconds, "", steps)
     what = "not above 0" if not v < 0 else "below 0 (the violation flips sign)"
     return ProofResult("not-proved", enc, bits, seconds,
-                       f"the violation enclosure [{enc[0]:.6g}, {enc[1]:.6g}] is {what}", steps, dyadic(v))
+                       f"the violation enclosure [{enc[0]:.6g}, {enc[1]:.6g}] is {what}", steps)

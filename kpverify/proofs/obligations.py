@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from flint import arb
 
-from .balls import NotProved, Unsupported
+from .balls import NotProved, Unsupported, amax, amin
 from .flow import Flow, terminal
 from .operators import BallCurve, BallOperator
 from .periodic import frozen_orbit, krawczyk
@@ -81,9 +81,7 @@ def periodic_state(st: Setting, u0, w0, steps, order: int = 1, label: str = "x_p
             return arb(u0), spec, "rest"
     except NotProved:
         pass
-    w = None if w0 is None else [float(x) for x in np.atleast_1d(np.asarray(w0, dtype=float))]
-    if w is not None and len(w) != st.op.m:
-        raise Unsupported("an initial state whose size is not the number of play elements")
+    w = None if w0 is None else [float(x) for x in np.atleast_1d(np.asarray(w0, dtype=float))]  # sized by st.spec
     before = len(steps)
     for how, attempt in (("frozen", frozen_orbit), ("krawczyk", krawczyk)):
         got = attempt(st, float(u0), w, order, steps, label)
@@ -141,10 +139,7 @@ def level_points(st, R):
               for x in xs]
         sl = st.op.slope + sum((ci * c.s[0] for ci, c in zip(st.op.c, curves)), arb(0))
         sr = st.op.slope + sum((ci * c.s[-1] for ci, c in zip(st.op.c, curves)), arb(0))
-        bc = BallCurve(xs, [0.0] * len(xs), 0.0, 0.0)
-        bc.y = ys
-        bc.s = [sl] + [(ys[j] - ys[j - 1]) / (arb(xs[j]) - xs[j - 1]) for j in range(1, len(xs))] + [sr]
-        return bc
+        return BallCurve(xs, ys, sl, sr)  # arb(ball) keeps the ball: the summed values enter as they are
     res2 = summed("r").first_reach(R)
     u2 = None if res2 is None or res2[0] == "always" else res2[0]
     res1 = summed("l").mirrored().first_reach(-R)
@@ -177,9 +172,10 @@ def limit_of(st, u0, w0, steps, label="u"):
 
 
 def dist_set(x, pts):
+    """A ball enclosing min_p |x - p| (arb's min: rigorous also where the distances' balls overlap)."""
     if x is None or not pts:
         return None
-    return min((abs(x - p) for p in pts), key=lambda b: float(b.mid()))
+    return amin([abs(x - p) for p in pts])
 
 
 def constant_limit(record, case, steps):
@@ -212,7 +208,7 @@ def constant_limit(record, case, steps):
     if not pts:
         return "inf"
     if key == "convergent-input-limit":
-        return max((abs(lim - p) for p in pts), key=lambda b: float(b.mid()))
+        return amax([abs(lim - p) for p in pts])
     return dist_set(lim, pts)
 
 

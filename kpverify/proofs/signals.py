@@ -13,7 +13,6 @@ from flint import arb
 
 from .balls import Unsupported
 
-INF = float("inf")
 
 
 class BallSignal:
@@ -152,19 +151,17 @@ class BallSignal:
         """The exact period as a ball (None if aperiodic or not a common period of the parts)."""
         pers = []
         for kind, data in self.parts:
-            if kind == "sin" and data[1] != 0.0:
-                pers.append(2 * arb.pi() / arb(data[2]))
-            elif kind == "sin":
+            if kind == "sin":  # its declared period 2 pi / omega, also at amplitude 0 (as Sine.period)
                 pers.append(2 * arb.pi() / arb(data[2]))
             elif kind == "pl" and data[2] is not None:
                 pers.append(arb(data[2]))
-            elif kind in ("jump", "burst") or (kind == "pl" and len(data[0]) > 1):
-                return None
+            elif kind in ("jump", "burst") or (kind == "pl" and len(self._pl_knots(data)[0]) > 1):
+                return None  # not periodic (a ramped step's knot t0 + rise counts: _pl_knots)
         if not pers:
             return None
         P = pers[0]
         for q in pers[1:]:
-            if not (q.is_exact() and P.is_exact() and q == P) and not (q is P):
+            if not (q.is_exact() and P.is_exact() and q == P):
                 if not P.overlaps(q):
                     return None
                 raise Unsupported("a sum of periodic inputs whose common period is not exact")

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from ..readings import (H_ALONG, H_ANY, H_CURVES, LEFT_OUT, PRESUMED, Check, Reading, Strongest,
-                        TheoremReadings, h_curves_check, input_limit)
+from ..readings import (H_ALONG, H_ANY, H_CURVES, PRESUMED, Check, Reading, Strongest, TheoremReadings,
+                        h_curves_check, h_readings, input_limit, u1_u2_readings)
 from .limit import ConstantInputLimit
 from .stability import ConstantInputStability
 
@@ -45,11 +45,8 @@ _ALONG_ARGUMENT = (
 
 THEOREMS = [
     TheoremReadings("constant-input-limit", [
-        Reading("u1, u2", LEFT_OUT, "the statement quantifies over all curves; a missing u1 or u2 is left out of "
-                "the set (an empty set refutes)", decided_by="constant-input-limit.as-stated", strongest=False),
-        Reading("u1, u2", PRESUMED, "the theorem presumes u1 < u2 exist; otherwise it says nothing"),
-        Reading("H", H_ANY, "H is any constant with 0 <= H(u(t)) <= H"),
-        Reading("H", H_CURVES, "H = sup gamma_l: the premise R < H ties R to the curves"),
+        *u1_u2_readings("constant-input-limit.as-stated"),
+        *h_readings(),
         Reading("H", H_ALONG, "H = sup_t H(u(t)): the premise asks R < sup_t H(u(t))", strongest=False,
                 argument=_ALONG_ARGUMENT),
         Reading("converges to u_* from {u1, u2}", _SET, "lim u(t) equals u1 or u2"),
@@ -57,11 +54,8 @@ THEOREMS = [
                 decided_by="constant-input-limit.reading-interval"),
     ], strongest="constant-input-limit.strongest"),
     TheoremReadings("constant-input-stability", [
-        Reading("u1, u2", LEFT_OUT, "a missing u1 or u2 is no excuse", decided_by="constant-input-stability.as-stated",
-                strongest=False),
-        Reading("u1, u2", PRESUMED, "the theorem presumes u1 < u2 exist"),
-        Reading("H", H_ANY, "H is any constant with 0 <= H(u(t)) <= H"),
-        Reading("H", H_CURVES, "H = sup gamma_l"),
+        *u1_u2_readings("constant-input-stability.as-stated"),
+        *h_readings(),
         Reading("stable", "Lyapunov stability in the state (u, w)", "for every eps > 0 a delta > 0 such that "
                 "solutions from states within delta stay within eps", decided_by="constant-input-stability.as-stated"),
         Reading("stable", "the limit depends continuously on the initial state", "tested through the limit map: "

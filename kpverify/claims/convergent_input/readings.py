@@ -8,8 +8,8 @@ from hypothesis import strategies as st
 
 from ... import strategies as S
 from ...scenario import Scenario
-from ..readings import (H_ANY, H_CURVES, LEFT_OUT, PRESUMED, Check, Reading, Strongest, TheoremReadings,
-                        h_curves_check, input_limit)
+from ..readings import (H_ANY, H_CURVES, PRESUMED, Check, Reading, Strongest, TheoremReadings, h_curves_check,
+                        h_readings, input_limit, u1_u2_readings)
 from .limit import ConvergentInputLimit
 from .proof_interval import ConvergentInputProofInterval
 from .strategies import K_MAX, K_MIN, R_MIN, R_TOP, _horizon, eventually_constant_pl, flat_at, flat_plays
@@ -70,11 +70,8 @@ STRONGEST = [
 
 THEOREMS = [
     TheoremReadings("convergent-input-limit", [
-        Reading("u1, u2", LEFT_OUT, "a missing u1 or u2 is left out of the set (an empty set refutes)",
-                decided_by="convergent-input-limit.as-stated", strongest=False),
-        Reading("u1, u2", PRESUMED, "the theorem presumes u1 < u2 exist"),
-        Reading("H", H_ANY, "H is any constant with 0 <= H(u(t)) <= H"),
-        Reading("H", H_CURVES, "H = sup gamma_l"),
+        *u1_u2_readings("convergent-input-limit.as-stated"),
+        *h_readings(),
         Reading("omega(u) is {u1, u2}", _EQUAL, "Hausdorff distance between omega(u) and {u1, u2} is 0; with "
                 "u1 != u2 no connected omega-limit of a bounded trajectory can satisfy it",
                 decided_by="convergent-input-limit.numerical-section",
@@ -83,10 +80,7 @@ THEOREMS = [
         Reading("omega(u) is {u1, u2}", _ONE_OF, "lim u exists and is u1 or u2 (the paper's Fig. 4 text)"),
     ], strongest="convergent-input-limit.strongest"),
     TheoremReadings("convergent-input-proof-interval", [
-        Reading("u1, u2", LEFT_OUT, "the proof's step for any curves", decided_by="convergent-input-proof-interval.as-stated",
-                strongest=False),
-        Reading("u1, u2", PRESUMED, "the proof presupposes u1, u2"),
-        Reading("H", H_ANY, "H is any constant with 0 <= H(u(t)) <= H"),
-        Reading("H", H_CURVES, "H = sup gamma_l"),
+        *u1_u2_readings("convergent-input-proof-interval.as-stated"),
+        *h_readings(),
     ], strongest="convergent-input-proof-interval.strongest"),
 ]

@@ -11,6 +11,7 @@ matters).  Ranges and their reasons, readings and results: docs/claims/numerical
 from __future__ import annotations
 
 import copy
+import json
 import math
 from dataclasses import dataclass, field
 
@@ -24,7 +25,7 @@ from ...operators import MSMAModel, ParallelPlays, PrandtlIshlinskii, SaturatedP
 from ...scenario import Scenario
 from ...signals import SaturatingBurst, Step
 from ..base import Evaluation, Undecided
-from .strategies import FIG3_PAPER_GAINS, FIG4_GAINS, fig5_signal
+from .strategies import FIG3_PAPER_GAINS, FIG4_GAINS, FIG4_HORIZON, fig5_signal
 
 # ------------------------------------------------------------------------------------------ the ranges
 #: three saturated plays (element i: gamma_r,i rises from 0 at u = threshold_i, slope k_i, to height h_i;
@@ -250,8 +251,16 @@ FIG5_SENTENCES = ("fig5-monotone-in-frequency", "fig5-monotone-in-gain", "fig5-b
 
 
 def _orbit(m: FamilyModel, A0, A, hz, K, n_max):
-    o = steady_state(m.op, fig5_signal(A0, A, hz), K, 0.0, m.w0, n_max)
-    return o if o.established else None
+    """The established steady state of model ``m`` under the Fig. 5 input, or None; computed once per process
+    (the sentences share them: frequency and amplitude read the same K-fixed grid)."""
+    key = (m.kind, m.name, json.dumps(m.params, sort_keys=True, default=str), repr(m.w0), A0, A, hz, K, n_max)
+    if key not in _ORBITS:
+        o = steady_state(m.op, fig5_signal(A0, A, hz), K, 0.0, m.w0, n_max)
+        _ORBITS[key] = o if o.established else None
+    return _ORBITS[key]
+
+
+_ORBITS: dict = {}
 
 
 def _fig5_points(m, sentence, grid, amplitude, n_max):
@@ -259,6 +268,8 @@ def _fig5_points(m, sentence, grid, amplitude, n_max):
     A0, A = amplitude
     if sentence == "fig5-monotone-in-gain":  # f fixed, K = f / (f/K): the same F(f/K) reached through K
         orbits = [_orbit(m, A0, A, SURVEY_HZ, SURVEY_HZ / fk, n_max) for fk in grid]
+    elif sentence == "fig5-approaches-amplitude":  # only the largest f/K is read
+        orbits = [None] * (len(grid) - 1) + [_orbit(m, A0, A, SURVEY_K * grid[-1], SURVEY_K, n_max)]
     else:  # K fixed, f = K (f/K)
         orbits = [_orbit(m, A0, A, SURVEY_K * fk, SURVEY_K, n_max) for fk in grid]
     pts = []
@@ -294,18 +305,19 @@ def _fig4_eval(m: FamilyModel, K: float):
     from .fig4 import Fig4ErrorConvergesToZero
 
     r = SaturatingBurst.paper_fig4()
-    sc = Scenario.make(m.op, r, K=K, u0=0.0, w0=None if m.w0 is None else list(m.w0), t_end=1.0)
+    sc = Scenario.make(m.op, r, K=K, u0=0.0, w0=None if m.w0 is None else list(m.w0), t_end=FIG4_HORIZON)
     return Fig4ErrorConvergesToZero().evaluate(sc)
 
 
-def _verdict(N: int, k: int, undecided: int, region: str) -> str:
+def verdict_words(N: int, k: int, region: str | None = None) -> str:
+    """The family verdict of a sentence that fails on k of the N models tested (``region``: where, if given)."""
     if N == 0:
         return "undecided on every model"
     if k == 0:
         return "holds on every model tested"
     if k == N:
         return "fails on every model tested"
-    return f"model-dependent: fails on {k} of {N} models ({region})"
+    return f"model-dependent: fails on {k} of {N} models" + (f" ({region})" if region else "")
 
 
 def _region_text(viol_fk, by_kind) -> str:
@@ -431,7 +443,7 @@ def _survey(sentence, models, grid, amplitude, n_max) -> dict:
         "models_tested": len(tested), "models_violating": len(violating),
         "models_undecided": len(rows) - len(tested),
         "region": region,
-        "verdict": _verdict(len(tested), len(violating), len(rows) - len(tested), region_text),
+        "verdict": verdict_words(len(tested), len(violating), region_text),
         "models": rows,
     }
 
@@ -480,8 +492,7 @@ def claim_family_survey(claim_id: str, models=None) -> dict:
     level, and ``readings``: the audit fields of every sentence it decides (its own first)."""
     if claim_id not in CLAIM_SENTENCES:
         raise ParameterError("claim_id", f"one of {list(CLAIM_SENTENCES)}", claim_id)
-    models = model_family() if models is None else list(models)
-    fields = [audit_fields(survey(s, models)) for s in CLAIM_SENTENCES[claim_id]]
+    fields = [audit_fields(survey(s, models)) for s in CLAIM_SENTENCES[claim_id]]  # None: the cached default
     out = dict(fields[0])
     out["readings"] = fields
     return out

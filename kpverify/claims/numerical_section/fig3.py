@@ -11,9 +11,9 @@ from ...dynamics import as_method
 from ...dynamics.memo import Memo
 from ...dynamics.passages import T0_STEP, ascending_passage, fig3_horizon, final_regime
 from ...signals import Step
-from ..base import Claim, Undecided
+from ..base import Undecided
 from . import statements as T
-from .measurement import combine, pair_of, solve_problem
+from .measurement import FamilyClaim, combine, pair_of, solve_problem
 from .models import attainable_range, in_msma_family, on_gamma_r_at_zero
 from .strategies import FIG3_GAIN_RANGE, FIG3_K2_MAX, fig3_cases
 
@@ -85,7 +85,7 @@ def _same_step_and_state(pair) -> bool:
     return a.operator == b.operator and a.signal == b.signal and a.initial.to_dict() == b.initial.to_dict()
 
 
-class Fig3ExponentialConvergence(Claim):
+class Fig3ExponentialConvergence(FamilyClaim):
     id = "fig3-exponential-convergence"
     variant = T.VARIANT
     paper_ref = T.FIG3_PAPER_REF
@@ -96,12 +96,6 @@ class Fig3ExponentialConvergence(Claim):
     bound = "0"
     #: the quick profile decides all of its 30 cases
     min_decided = 25
-
-    def family_survey(self, models=None) -> dict:
-        """The claim's sentence decided over the MSMA-like model family (``family.claim_family_survey``)."""
-        from .family import claim_family_survey
-
-        return claim_family_survey(self.id, models)
 
     def cases(self):
         return fig3_cases().filter(lambda c: c is not None)

@@ -8,9 +8,9 @@ from ...coverage import cover
 from ...dynamics import constant_after
 from ...dynamics.error_limits import burst_e_to_zero_proof, eventually_constant_e_limit
 from ...signals import PiecewiseLinearSignal, SaturatingBurst, Step
-from ..base import Claim, Evaluation, Undecided
+from ..base import Evaluation, Undecided
 from . import statements as T
-from .measurement import solve_problem
+from .measurement import FamilyClaim, solve_problem
 from .models import attainable_range, in_msma_family
 from .strategies import FIG4_GAIN_RANGE, FIG4_HORIZON, FIG4_U0_RANGE, fig4_cases
 
@@ -30,7 +30,7 @@ def _undecided(result: dict) -> Undecided:
     return Undecided(result["reason"], **{k: v for k, v in result.items() if k != "reason"})
 
 
-class Fig4ErrorConvergesToZero(Claim):
+class Fig4ErrorConvergesToZero(FamilyClaim):
     id = "fig4-error-converges-to-zero"
     variant = T.VARIANT
     paper_ref = T.FIG4_PAPER_REF
@@ -41,12 +41,6 @@ class Fig4ErrorConvergesToZero(Claim):
     bound = "0"
     #: the quick profile decides all of its 30 cases
     min_decided = 25
-
-    def family_survey(self, models=None) -> dict:
-        """The claim's sentence decided over the MSMA-like model family (``family.claim_family_survey``)."""
-        from .family import claim_family_survey
-
-        return claim_family_survey(self.id, models)
 
     def cases(self):
         return fig4_cases().filter(lambda c: c is not None)

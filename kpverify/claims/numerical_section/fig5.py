@@ -6,9 +6,9 @@ import math
 
 from ...coverage import cover
 from ...signals import Sine
-from ..base import Claim, Evaluation, Undecided
+from ..base import Evaluation, Undecided
 from . import statements as T
-from .measurement import established_orbit, pair_of
+from .measurement import FamilyClaim, established_orbit, pair_of
 from .models import fig5_models, on_gamma_r_at_zero
 from .strategies import FIG5_AMPLITUDES, FIG5_GAINS, FIG5_HZ, FIG5_PHASE, fig5_frequency_pairs, fig5_gain_pairs, \
     fig5_signal, fig5_single
@@ -82,7 +82,7 @@ def _pair_violations(case, same: str) -> list[str]:
     return out
 
 
-class _Fig5Base(Claim):
+class _Fig5Base(FamilyClaim):
     #: the search stops at its first certified violation: 3 decided cases in the quick profile (the first draws
     #: are paper-like counterexamples); a "holds" would have to rest on at least as many
     min_decided = 3
@@ -90,12 +90,6 @@ class _Fig5Base(Claim):
     paper_ref = T.FIG5_PAPER_REF
     statement = T.FIG5_STATEMENT
     hypotheses = T.FIG5_HYPOTHESES
-
-    def family_survey(self, models=None) -> dict:
-        """The claim's sentence decided over the MSMA-like model family (``family.claim_family_survey``)."""
-        from .family import claim_family_survey
-
-        return claim_family_survey(self.id, models)
 
 
 class Fig5MonotoneInFrequency(_Fig5Base):

@@ -10,7 +10,7 @@ from ...coverage import cover
 from ...dynamics import solve_case, steady_state
 from ...scenario import Scenario
 from ...signals import signal_from_dict
-from ..base import Evaluation, Undecided
+from ..base import Claim, Evaluation, Undecided
 from .strategies import FIG5_MAX_PERIODS
 
 #: ``max_steps`` of the independent method (Euler with step halving) for the Fig. 3 and Fig. 4 cases
@@ -96,3 +96,13 @@ def established_orbit(problem: Scenario, method, which: str):
     if not orbit.established:
         raise Undecided(orbit.reason, **{which: orbit.to_dict()})
     return orbit
+
+
+class FamilyClaim(Claim):
+    """A numerical-section claim whose sentence is also decided over the model family (``family``)."""
+
+    def family_survey(self, models=None) -> dict:
+        """The claim's sentence decided over the MSMA-like model family (``family.claim_family_survey``)."""
+        from .family import claim_family_survey
+
+        return claim_family_survey(self.id, models)

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from ... import strategies as S
 from ...dynamics import drift_rate, period_of
-from ..readings import Check, Reading, Strongest, TheoremReadings, sup_input
+from ..readings import Check, Reading, Strongest, TheoremReadings, h_curves_check, sup_input
 from .existence import AllSolutions, Existence
 from .stability import LyapunovStability, Stability
 from .two_solutions import Contraction, MonotonicityStep, PoincareNonexpansive
@@ -18,16 +18,14 @@ from .uniqueness import Uniqueness
 
 
 @st.composite
-def curves_above_input(draw, two: bool = False):
+def curves_above_input(draw):
     """Assumption 1 with a positive periodic input below the curves' floor: curves with values in [a, c],
     a > 0, a positive gap (memory), r T-periodic in [0.001, < a] (time-varying unless drawn constant)."""
     a = draw(S.floats_in(0.05, 2.0))
     c = a + draw(S.floats_in(0.2, 2.0))
     op = draw(S.generalized_plays(lower=a, upper=c, touching=False))
     r = draw(periodic_signals(1e-3, draw(S.floats_in(2e-3, 0.95 * a))))
-    x = draw(admissible_point(op))
-    second = draw(admissible_point(op)) if two else None
-    return _scenario(op, r, draw(gains_for(op)), x, iteration_horizon(period_of(r)), second)
+    return _scenario(op, r, draw(gains_for(op)), draw(admissible_point(op)), iteration_horizon(period_of(r)))
 
 
 AVOID = ("constant-H", "no-memory", "constant-input")
@@ -40,8 +38,6 @@ _STATE = "periodic: the state (u, w)"
 
 def _premise(case, ev):
     """The boundedness theorem's premise 0 < r <= R_inf < H with H = sup gamma_l (the strictest H)."""
-    from ..readings import h_curves_check
-
     _, r = case.build()
     if not r.bounds[0] > 0:
         return f"the premise needs r > 0; inf r = {r.bounds[0]:.6g}"
@@ -54,6 +50,17 @@ def _drift(case, ev):
     return None if drift_rate(op, r) != 0.0 else "no proven drift: some solution may be (or tend to) T-periodic"
 
 
+#: the proof's steps, each with one reading (as written): (as-stated claim, term, reading, what it says)
+_AS_WRITTEN = (
+    (Stability(), "u_p", "u_p(0) = u(0) (the proof's choice) or any u_p",
+     "|u - u_p| nonincreasing for a T-periodic u_p and any solution u"),
+    (LyapunovStability(), "stable", "the quantitative (Lipschitz) stability bound",
+     "sup |x - x_p| <= max(1, L_H) |x(0) - x_p(0)|"),
+    (Contraction(), "solutions", "any two initial states", "|u1 - u2| nonincreasing for any admissible (u0, w0) pairs"),
+    (MonotonicityStep(), "solutions", "any two initial states", "(H(u1) - H(u2))(u1 - u2) >= 0 along any two solutions"),
+    (PoincareNonexpansive(), "P", "P acting on u(0), memories arbitrary", "|P(u1(0)) - P(u2(0))| <= |u1(0) - u2(0)|"),
+)
+
 STRONGEST = [
     Strongest(Existence(), avoid=AVOID, checks=(Check(_PREMISE, _premise),), readings=(_ONLY, _PREMISE, _U, _STATE),
               strategy=curves_above_input()),
@@ -63,11 +70,7 @@ STRONGEST = [
               readings=("every solution is T-periodic", "some solution is T-periodic",
                         "every solution tends to a T-periodic one"), strategy=curves_above_input()),
     Strongest(Uniqueness(), avoid=AVOID, readings=("unique in the state (u, w) at t = 0",)),
-    Strongest(Stability(), avoid=AVOID, readings=("u_p(0) = u(0) (the proof's choice) or any u_p",)),
-    Strongest(LyapunovStability(), avoid=AVOID, readings=("the quantitative (Lipschitz) stability bound",)),
-    Strongest(Contraction(), avoid=AVOID, readings=("any two initial states",)),
-    Strongest(MonotonicityStep(), avoid=AVOID, readings=("any two initial states",)),
-    Strongest(PoincareNonexpansive(), avoid=AVOID, readings=("P acting on u(0), memories arbitrary",)),
+    *(Strongest(claim, avoid=AVOID, readings=(name,)) for claim, _, name, _ in _AS_WRITTEN),
 ]
 
 THEOREMS = [
@@ -97,24 +100,6 @@ THEOREMS = [
                 "e = r - w_p), u_p itself need not be unique",
                 strongest=False, decided_by="periodic-uniqueness.repaired"),
     ], strongest="periodic-uniqueness.strongest"),
-    TheoremReadings("periodic-stability", [
-        Reading("u_p", "u_p(0) = u(0) (the proof's choice) or any u_p",
-                "|u - u_p| nonincreasing for a T-periodic u_p and any solution u", decided_by="periodic-stability.as-stated"),
-    ], strongest="periodic-stability.strongest"),
-    TheoremReadings("periodic-lyapunov-stability", [
-        Reading("stable", "the quantitative (Lipschitz) stability bound", "sup |x - x_p| <= max(1, L_H) |x(0) - x_p(0)|",
-                decided_by="periodic-lyapunov-stability.as-stated"),
-    ], strongest="periodic-lyapunov-stability.strongest"),
-    TheoremReadings("periodic-contraction", [
-        Reading("solutions", "any two initial states", "|u1 - u2| nonincreasing for any admissible (u0, w0) pairs",
-                decided_by="periodic-contraction.as-stated"),
-    ], strongest="periodic-contraction.strongest"),
-    TheoremReadings("monotonicity-step", [
-        Reading("solutions", "any two initial states", "(H(u1) - H(u2))(u1 - u2) >= 0 along any two solutions",
-                decided_by="monotonicity-step.as-stated"),
-    ], strongest="monotonicity-step.strongest"),
-    TheoremReadings("poincare-nonexpansive", [
-        Reading("P", "P acting on u(0), memories arbitrary", "|P(u1(0)) - P(u2(0))| <= |u1(0) - u2(0)|",
-                decided_by="poincare-nonexpansive.as-stated"),
-    ], strongest="poincare-nonexpansive.strongest"),
+    *(TheoremReadings(claim.id, [Reading(term, name, text, decided_by=claim.key)], strongest=f"{claim.id}.strongest")
+      for claim, term, name, text in _AS_WRITTEN),
 ]
