@@ -28,7 +28,7 @@ from .coverage import CoverageCounter
 from .dynamics import REFERENCE
 from .interrupts import check as check_interrupt
 from .jsonvalues import encode, encode_float
-from .work import CASE, DRAW, WorkCapExceeded, WorkMeter, charge
+from .work import CASE, CASES, DRAW, DRAWS, WorkCapExceeded, WorkMeter, charge
 
 #: Search size per claim for each audit profile (``kpverify audit --profile``): at most
 #: ``max_examples`` cases and about ``work_budget`` work units (``kpverify.work``; a unit is ~1 us of
@@ -37,9 +37,12 @@ from .work import CASE, DRAW, WorkCapExceeded, WorkMeter, charge
 #: each): it also paces Hypothesis's targeted phase (one hill-climbing pass at max_examples/2 below
 #: 1000, passes from the 200th case on of up to max_examples/8 above), so a far larger ceiling would
 #: spend most of a budget climbing.  Both are counts, so a profile gives the same cases, verdicts and
-#: counterexamples on every machine, under any load and with any number of workers.
+#: counterexamples on every machine, under any load and with any number of workers.  ``shrink_budget``
+#: (default: the work budget) bounds the units shrinking may spend after the first counterexample: the
+#: quick profile halves it (shrinking with its certifications and proofs is two thirds of a refuted
+#: claim's CPU), so a quick counterexample is less shrunk and now and then certified but not proved.
 PROFILES = {
-    "quick": {"max_examples": 500, "work_budget": 1_800_000},
+    "quick": {"max_examples": 500, "work_budget": 1_800_000, "shrink_budget": 900_000},
     "default": {"max_examples": 2000, "work_budget": 7_000_000},
     "thorough": {"max_examples": 100_000, "work_budget": 500_000_000},
 }
@@ -132,7 +135,7 @@ def capped_cases(strategy, cap: float | None, draw_cost: float = 0.0):
     @st.composite
     def draw_capped(draw):
         if draw_cost:
-            charge(draw_cost)
+            charge(draw_cost, DRAWS)
         if cap is None:
             return draw(strategy)
         with WorkMeter(cap=cap):
@@ -213,7 +216,7 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
             stats["out_of_budget"] = "work" if work_budget is not None and meter.units > work_budget else "time"
             raise _OutOfBudget()
         stats["evaluating"] = True
-        charge(CASE)  # the Python around the solvers (outside the per-case cap: it is not the case's own solve)
+        charge(CASE, CASES)  # the Python around the solvers (outside the per-case cap: it is not the case's own solve)
         with WorkMeter(cap=cap):
             ev = measure(claim, case, REFERENCE)
         stats["evaluating"] = False

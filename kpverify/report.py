@@ -303,7 +303,7 @@ def render_audit(entries, *, meta: dict) -> str:
     environment (one line: the package versions)."""
     counts = {v: sum(1 for e in entries if e.result.verdict == v) for v in VERDICTS}
     settings = meta.get("profile_settings") or {}
-    budget, work = settings.get("time_budget"), settings.get("work_budget")
+    budget, work, shrink = settings.get("time_budget"), settings.get("work_budget"), settings.get("shrink_budget")
     records = meta.get("records") or {}
     label = meta.get("out_label", "reports")
     lines = ["# Theorem audit", "", f"Paper: {meta.get('paper', PAPER)}.", ""]
@@ -319,6 +319,7 @@ def render_audit(entries, *, meta: dict) -> str:
         f"kpverify {meta.get('kpverify_version')}, profile **{meta.get('profile')}** "
         f"(up to {settings.get('max_examples', '?')} cases per claim"
         + (f", work budget {work:g} solver units per claim" if work is not None else "")
+        + (f", {shrink:g} more for shrinking" if shrink is not None else "")
         + (f", time budget {num(budget)} s per claim" if budget is not None else "") + f"), seed {meta.get('seed')}"
         + (f", claims file `{meta['claims_file']}`" if meta.get("claims_file") else "") + "." + took,
         "",

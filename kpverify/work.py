@@ -29,6 +29,18 @@ DRAW = 3000.0
 #: per measured case: the claim's Python around the solvers and the engine's bookkeeping (0.3-2 ms)
 CASE = 1000.0
 
+#: the cost kinds a meter tells apart (``WorkMeter.by_kind``; bench/bench_work_units.py fits one
+#: constant per kind to the CPU time of the claims' searches)
+REFERENCE = "reference-eval"
+PYTHON = "python-loop"
+DENSE = "dense-point"
+PYTHON_DENSE = "python-dense-point"
+EULER = "euler-step"
+DRAWS = "draw"
+CASES = "case"
+OTHER = "other"
+KINDS = (REFERENCE, PYTHON, DENSE, PYTHON_DENSE, EULER, DRAWS, CASES, OTHER)
+
 _ACTIVE: contextvars.ContextVar["WorkMeter | None"] = contextvars.ContextVar("kpverify_work", default=None)
 
 
@@ -43,12 +55,20 @@ class WorkCapExceeded(Exception):
         self.detail = detail
 
 
-def charge(units: float) -> None:
-    """Add ``units`` to every active meter (no-op outside one); past a meter's cap, WorkCapExceeded."""
+def charge(units: float, kind: str = OTHER) -> None:
+    """Add ``units`` (of the cost ``kind``, one of ``KINDS``) to every active meter (no-op outside one); past a
+    meter's cap, WorkCapExceeded."""
+    _charge_kinds(((kind, units),), units)
+
+
+def _charge_kinds(parts, total: float) -> None:
+    """Add ``total`` units, made of ``parts`` (kind, units), to every active meter; then check the caps."""
     meter = _ACTIVE.get()
     over = None
     while meter is not None:
-        meter.units += units
+        meter.units += total
+        for kind, units in parts:
+            meter.by_kind[kind] = meter.by_kind.get(kind, 0.0) + units
         if meter.cap is not None and meter.units > meter.cap and over is None:
             over = meter
         meter = meter._parent
@@ -73,6 +93,7 @@ class WorkMeter:
 
     def __init__(self, cap: float | None = None):
         self.units = 0.0
+        self.by_kind: dict[str, float] = {}  # units per cost kind (``KINDS``): what bench_work_units fits
         self.cap = None if cap is None else float(cap)
         self._parent = None
 
@@ -102,14 +123,14 @@ class WorkCache:
         """The value for ``key``: computed (and metered) once, then replayed with its charge."""
         hit = self._entries.get(key)
         if hit is not None:
-            value, units = hit
-            charge(units)
+            value, units, by_kind = hit
+            _charge_kinds(by_kind, units)  # the total at once, as when it was computed; kind by kind too
             return value
         with WorkMeter() as meter:
             value = compute()
         if len(self._entries) >= self.max_size:
             self._entries.pop(next(iter(self._entries)))
-        self._entries[key] = (value, meter.units)
+        self._entries[key] = (value, meter.units, tuple(meter.by_kind.items()))
         return value
 
     def clear(self) -> None:

@@ -258,3 +258,41 @@ def test_limit_claim_texts_must_name_claim_texts():
         type("Bad", (LimitClaim,), {"texts": {"statment": "typo"}})
     good = type("Good", (LimitClaim,), {"texts": {"statement": "s", "reading": "r"}})
     assert (good.statement, good.reading, good.bound) == ("s", "r", "0")
+
+
+# --- the rest level on a flat of gamma_l (docs/dynamics.md): an input that returns to R_inf -----------------------
+_FLAT_L = GeneralizedPlay(PiecewiseLinear([-6, -5, 5, 6], [0, 1, 1, 2]), PiecewiseLinear([-6, 8, 9], [0, 1, 2]))
+
+
+def _hat_case(peak, u0=-4.0, w0=1.0, K=4.0):
+    r = PiecewiseLinearSignal([0.0, 1.0, 2.0], [1.0, peak, 1.0])  # int (r - 1) = (peak - 1) / 2; r = 1 after t = 2
+    return Scenario.make(_FLAT_L, r, K=K, u0=u0, w0=w0, t_end=4.0)
+
+
+def test_rest_level_on_a_flat_decides_omega_and_refutes_the_proof_step():
+    """w0 = R_inf on the flat of gamma_l: w stays R_inf, u = u0 + K int (r - R_inf) = -4 + 4 * 0.25 * 2 = -2,
+    inside [u_L, u_R] = [-5, 8] but 7 below u1 = 5 (the convergent-input proof's last step claims omega in [5, 8])."""
+    from kpverify.engine import counterexample_record
+    from kpverify.proofs import prove_counterexample
+
+    case = _hat_case(1.5)
+    om = D.omega_limit(case)
+    assert om.kind == "point" and om.lo == om.hi == -2.0 and "rest level" in om.how
+    claim = convergent_input.ConvergentInputProofInterval()
+    ev = measure(claim, case)
+    assert ev.decided and ev.lhs == 7.0 and ev.violated
+    cert = certify(claim, case)
+    assert cert.certified
+    proof = prove_counterexample(counterexample_record(claim, case, ev, cert))
+    assert proof.status == "proved" and proof.violation_enclosure == (7.0, 7.0)
+    lim = convergent_input.ConvergentInputLimit()  # the theorem: omega(u) = {u1, u2}; here omega = {-2}
+    assert measure(lim, case).lhs == 10.0
+
+
+@pytest.mark.parametrize("peak, w0, why", [(7.0, 1.0, "U reaches u_R = 8: not strictly inside"),
+                                           (1.5, 0.5, "w0 != R_inf"), (-2.0, 1.0, "U leaves below u_L = -5")])
+def test_rest_level_needs_w0_at_R_and_U_inside_the_equilibrium_interval(peak, w0, why):
+    case = _hat_case(peak, w0=w0)
+    op, r = case.build()
+    sol = D.solve_case(case, 0, D.REFERENCE)
+    assert D.limits.rest_level_omega(op, r, 1.0, case, 2.0, sol) is None, why

@@ -204,3 +204,22 @@ def test_a_train_case_round_trips_through_counterexample_json():
     back = case_from_dict(json.loads(json.dumps(case_to_dict(case))))
     assert back == case and back.build()[1] == case.build()[1]
     assert REPAIRED.evaluate(back).details == REPAIRED.evaluate(case).details
+
+
+def test_a_sine_train_sweeps_a_flat_of_gamma_l_below_u1_forever():
+    """The convergent-input theorem's proof step omega(u) in [u1, u2] fails for a train too (README, docs/dynamics.md):
+    gamma_l flat at R_inf = 1 on [-5, 5], w0 = 1, so w stays 1 and u = u0 + K int (r - 1); with decay = chirp
+    every half period moves u by 2 K a / omega = 4, so u sweeps [-4, 0] forever, 5 below u1 = 5 (the checker cannot
+    prove omega(u) for trains yet: the solver's late range against this closed form)."""
+    from kpverify.dynamics import equilibrium_interval, u1_u2
+    from kpverify.signals import SineTrain
+    from kpverify.solvers import solve
+
+    op = GeneralizedPlay(PiecewiseLinear([-6, -5, 5, 6], [0, 1, 1, 2]), PiecewiseLinear([-6, 8, 9], [0, 1, 2]))
+    r = SineTrain(1.0, 0.5, 1.0, 0.5, 0.5, 1)
+    assert u1_u2(op, 1.0) == (5.0, 8.0) and tuple(equilibrium_interval(op, 1.0)) == (-5.0, 8.0)
+    sol = solve(op, r, K=4.0, u0=-4.0, w0=1.0, t_end=r.piece_start(200))
+    assert float(np.max(np.abs(sol.w - 1.0))) <= 1e-12 and sol.error_estimate < 1e-4
+    late = sol.t >= r.piece_start(100)
+    lo, hi = float(sol.u[late].min()), float(sol.u[late].max())
+    assert abs(lo + 4.0) <= 1e-9 and abs(hi) <= 1e-9

@@ -168,6 +168,43 @@ def test_work_cache_charges_a_hit_what_the_computation_cost():
     assert len(cache) == 2  # the oldest entry was dropped
 
 
+def test_a_meter_tells_the_cost_kinds_apart_and_a_cache_hit_replays_each():
+    from kpverify import work
+    from kpverify.work import WorkCache, WorkMeter, charge
+
+    def compute():
+        charge(2.0, work.REFERENCE)
+        charge(0.5, work.DENSE)
+        return 1
+
+    cache = WorkCache()
+    with WorkMeter() as outer:
+        charge(3.0, work.DRAWS)
+        with WorkMeter() as inner:
+            cache.get("k", compute)
+            cache.get("k", compute)  # a hit: the same charges, kind by kind
+        charge(1.0)
+    assert inner.by_kind == {work.REFERENCE: 4.0, work.DENSE: 1.0}
+    assert outer.by_kind == {work.DRAWS: 3.0, work.REFERENCE: 4.0, work.DENSE: 1.0, work.OTHER: 1.0}
+    assert outer.units == sum(outer.by_kind.values()) == 9.0
+    assert set(outer.by_kind) <= set(work.KINDS)
+
+
+def test_a_claims_search_charges_draws_cases_and_solves_by_kind():
+    """The engine's and the solvers' charges carry their kind (bench/bench_work_units.py fits a price to each)."""
+    from kpverify import work
+    from kpverify.claims import CLAIMS
+    from kpverify.engine import run_claim
+
+    with work.WorkMeter() as meter:
+        res = run_claim(CLAIMS["fig4-error-converges-to-zero.numerical-section"], max_examples=5, seed=3, prove=False)
+    kinds = meter.by_kind
+    assert res.cases >= 1 and kinds[work.CASES] == work.CASE * res.cases
+    assert kinds[work.DRAWS] >= work.DRAW * res.cases  # rejected draws are charged too
+    assert kinds.get(work.REFERENCE, 0.0) > 0.0 and kinds.get(work.OTHER, 0.0) == 0.0
+    assert abs(meter.units - sum(kinds.values())) <= 1e-9 * meter.units
+
+
 def test_a_claims_work_does_not_depend_on_what_ran_before_it_in_the_process():
     """The Fig. 5 claims share memoised Poincare iterations; a warm cache must not shrink a claim's work."""
     from kpverify.claims import CLAIMS

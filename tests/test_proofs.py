@@ -43,7 +43,8 @@ EXPECTED = {
     "poincare-nonexpansive.as-stated": ("proved", ""),
     # the readings' variants (docs/readings.md): non-degenerate, every reading at once
     **{f"{cid}.strongest": ("proved", "") for cid in (
-        "boundedness", "constant-input-limit", "constant-input-stability", "periodic-existence",
+        "boundedness", "constant-input-limit", "constant-input-stability", "convergent-input-limit",
+        "convergent-input-proof-interval", "periodic-existence",
         "periodic-all-solutions", "periodic-uniqueness", "periodic-stability", "periodic-lyapunov-stability",
         "periodic-contraction", "monotonicity-step", "poincare-nonexpansive")},
     "constant-input-limit.reading-interval": ("proved", ""),

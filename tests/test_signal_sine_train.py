@@ -15,7 +15,7 @@ from pathlib import Path
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from kpverify import GeneralizedPlay, PiecewiseLinear
@@ -155,12 +155,14 @@ def test_exp_integral_matches_mpmath_quadrature_of_the_definition(r):
 
 @settings(max_examples=25, deadline=None, suppress_health_check=list(HealthCheck))
 @given(st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(0.0, 50.0), st.sampled_from(TRAINS[:3]))
+@example(0.0, 4.916645621334945e-257, 4.916645621334945e-257, TRAINS[0])  # lam (t1 - t0) underflows to 0
 def test_exp_integral_on_random_windows(x, y, lam, r):
     mp = MPTrain(r.to_dict())
     T = r.piece_start(6)
     t0, t1 = sorted((x * T, y * T))
     ref = mp.exp_integral(t0, t1, lam)
-    scale = (t1 - t0 if lam == 0 else -math.expm1(-lam * (t1 - t0)) / lam) * (abs(r.offset) + abs(r.amplitude))
+    x = lam * (t1 - t0)  # int e^{-lam (t1 - s)} ds = -expm1(-x) / lam, = t1 - t0 where x underflows to 0
+    scale = (t1 - t0 if x == 0 else -math.expm1(-x) / lam) * (abs(r.offset) + abs(r.amplitude))
     assert abs(r.exp_integral(t0, t1, lam) - float(ref)) <= 1e-13 * scale + 1e-300
 
 

@@ -108,6 +108,7 @@ class _Report:
         self.start = time.perf_counter()
         self.earlier_seconds = 0.0  # wall time of the interrupted run(s) this one resumes
         self.family: dict = {}  # claim key -> its model-family survey (after the claims have run)
+        self._written: dict = {}  # page -> the text last written there (a finished claim's page is final)
 
     def survey_families(self, progress=None) -> None:
         """The numerical-section claims' verdicts over the model family, and the region PNGs (in one process:
@@ -170,8 +171,10 @@ class _Report:
                 "environment": describe(doc["environment"]), "readings": doc["readings"]}
         pages = render_report(entries, meta=meta)
         for rel_path, text in pages.items():
-            if rel_path != "audit.md":
+            # the pages are rewritten as claims finish; one whose text has not changed since is left alone
+            if rel_path != "audit.md" and (self._written.get(rel_path) != text or not (self.out / rel_path).exists()):
                 write_text_atomic(self.out / rel_path, text)
+                self._written[rel_path] = text
         paths = {"md": write_text_atomic(self.out / "audit.md", pages["audit.md"]),
                  "json": write_json_atomic(self.out / "audit.json", doc)}
         return doc, entries, paths

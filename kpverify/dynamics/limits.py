@@ -247,6 +247,51 @@ class Omega:
         return 0.5 * (self.hi - self.lo)
 
 
+def _integral_range(r, R: float, K: float, u0: float, tb: float) -> tuple[float, float, float]:
+    """(min, max, end value) of U(t) = u0 + K int_0^t (r - R) ds over [0, tb], r piecewise linear there: U is
+    piecewise quadratic, its extremes at r's breakpoints or where r - R changes sign between them."""
+    knots = sorted({0.0, float(tb), *(float(x) for x in r.breakpoints(0.0, tb) if 0.0 < x < tb)})
+    ts = list(knots)
+    for a, b in zip(knots, knots[1:]):
+        ga, gb = float(r(a)) - R, float(r(b)) - R
+        if ga * gb < 0.0:
+            ts.append(a + ga / (ga - gb) * (b - a))
+    values = [u0 + K * (float(r.integral(0.0, t)) - R * t) for t in sorted(ts)]
+    return min(values), max(values), u0 + K * (float(r.integral(0.0, tb)) - R * tb)
+
+
+def rest_level_omega(op, r, R: float, case, tb: float, sol) -> Omega | None:
+    """omega(u) = {U(tb)} by the rest-level argument, or None where it does not apply (docs/dynamics.md).
+
+    A generalized play started at w0 = R (after the projection (rv)) keeps w = R while gamma_r(u) <= R <=
+    gamma_l(u), i.e. while u is in [u_L, u_R]; then u' = K (r - R) and u = U(t) = u0 + K int_0^t (r - R).  If U
+    stays strictly inside [u_L, u_R] up to tb, after which r = R, that is the solution (uniqueness), and u rests at
+    U(tb).  The computed solution must agree (w = R and u(t_end) = U(tb) within its error estimate)."""
+    from ..operators import GeneralizedPlay
+
+    if not isinstance(op, GeneralizedPlay) or tb <= 0.0:
+        return None
+    u0 = float(case.initial.u0)
+    state0 = op.initial_state(u0, case.initial.w0)
+    if float(op.output(state0, u0)) != R:
+        return None
+    ends = equilibrium_interval(op, R)
+    if ends is None:
+        return None
+    lo_u, hi_u, u_end = _integral_range(r, R, float(case.K), u0, tb)
+    scale = max(1.0, abs(lo_u), abs(hi_u), abs(u0))
+    margin = 1e-9 * scale
+    if not (lo_u - ends[0] > margin and ends[1] - hi_u > margin):
+        return None
+    err = float(sol.error_estimate)
+    tol = 100.0 * err + 1e-9 * scale
+    if not (np.all(np.abs(np.asarray(sol.w, float) - R) <= tol) and abs(float(sol.u[-1]) - u_end) <= tol):
+        return Omega("undecided", reason="the computed solution leaves the rest level w = R_inf that the "
+                                         "rest-level argument proves")
+    return Omega("point", u_end, u_end, 1e-12 * scale,
+                 how="rest level: w = R_inf throughout, u = u0 + K int (r - R_inf) stays in [u_L, u_R]")
+
+
 def omega_limit(case, method=REFERENCE) -> Omega:
     """The proven omega-limit set of u for a convergent-input case, solving by ``method``.
 
@@ -276,6 +321,9 @@ def omega_limit(case, method=REFERENCE) -> Omega:
             return Omega("undecided", reason="horizon ends before r becomes constant")
         sol = solve_case(case, 0, method)
         err = float(sol.error_estimate)
+        rest = rest_level_omega(op, r, R, case, tb, sol)
+        if rest is not None:
+            return rest
         kind, lo, hi, why = limit_from_state(op, R, float(sol.u[-1]), sol.final_state, err)
         if kind == "undecided":
             return Omega("undecided", reason=why)

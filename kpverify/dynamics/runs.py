@@ -63,8 +63,8 @@ def advance(op, r, K: float, x0, t_end: float, method="reference", euler_steps: 
     sol = solve_with(method, op, r, K=K, u0=u0, w0=s0, t_end=t_end, euler_steps=euler_steps)
     x_end = (float(sol.u[-1]), as_state(sol.final_state))
     err = float(sol.error_estimate) * state_error_factor(op)
-    return Run((float(u0), as_state(op.initial_state(u0, s0))), x_end, err, sol, method, op,
-               float(sol.error_estimate_u))
+    start = sol.initial_state if sol.initial_state is not None else op.initial_state(u0, s0)
+    return Run((float(u0), as_state(start)), x_end, err, sol, method, op, float(sol.error_estimate_u))
 
 
 #: uniform grid points added to the solvers' own points on a common grid

@@ -40,10 +40,21 @@ class Piece:
         return (-self.lam * tau).exp() * self.u0 + self.K * (kernel(self.atoms, self.lam, self.t0, t)
                                                              - self.alpha * phi(self.lam, tau))
 
+    def _e_constant_r(self, t):
+        """r = R: e(t) = e(t0) e^{-lam (t - t0)} (no cancellation)."""
+        return (-self.lam * (t - self.t0)).exp() * (value(self.atoms, self.t0) - self.alpha - self.beta * self.u0)
+
     def e(self, t):
-        if not self.rest and is_constant(self.atoms):  # r = R: e(t) = e(t0) e^{-lam (t - t0)} (no cancellation)
-            return (-self.lam * (t - self.t0)).exp() * (value(self.atoms, self.t0) - self.alpha - self.beta * self.u0)
+        if not self.rest and is_constant(self.atoms):
+            return self._e_constant_r(t)
         return value(self.atoms, t) - self.alpha - self.beta * self.u(t)
+
+    def ue(self, t):
+        """(u(t), e(t)), sharing the evaluation of u."""
+        u = self.u(t)
+        if not self.rest and is_constant(self.atoms):
+            return u, self._e_constant_r(t)
+        return u, value(self.atoms, t) - self.alpha - self.beta * u
 
     def w(self, t):
         u = self.u(t)
@@ -250,14 +261,15 @@ class Flow:
 
         def ok(J):
             m = J.mid()
-            EJ = E(J)
-            EJ = EJ.intersection(E(m) + dE(J) * (J - m)) if EJ.overlaps(E(m) + dE(J) * (J - m)) else EJ
+            UJ, EJ = piece.ue(J)
+            Um, Em = piece.ue(m)
+            mean_value = Em + (deriv(atoms, J) - piece.lam * EJ) * (J - m)  # e(m) + e'(J) (J - m), e' = dE
+            EJ = EJ.intersection(mean_value) if EJ.overlaps(mean_value) else EJ
             if not (d * EJ > 0):
                 return False
             if v is None:
                 return True
-            UJ = U(J)
-            UC = U(m) + self.K * EJ * (J - m)
+            UC = Um + self.K * EJ * (J - m)
             return bool(d * (v - (UJ.intersection(UC) if UJ.overlaps(UC) else UJ)) > 0)
 
         t0 = self.t
@@ -355,6 +367,11 @@ class Flow:
             return "play", newton(lambda t: U(t) - v, lambda t: self.K * E(t), J)
         if (d * E(b) > 0) and (dE(J) > 0 or dE(J) < 0):
             return None  # e is monotone on J and d-signed at both ends: no turning, u monotone: no play event
+        if exact_eq(b, piece.t1) and E(b).is_zero() and d * E(a) > 0 and d * dE(J) < 0 \
+                and (v is None or d * (v - U(b)) > 0):
+            # e falls strictly monotonically to exactly 0 at the stretch's end (a breakpoint of r): no turning
+            # point before it, and the next stretch starts at rest or turns there (Flow.decide)
+            return None
         return "split"
 
     # ------------------------------------------------------------------ queries

@@ -164,7 +164,7 @@ def solve_euler(op, r, K: float, u0: float, state0, t_end: float, dt: float, *, 
         t_arr, u_arr, w_arr, fin = _run_python(op, r, K, float(u0), state, t_end, dt, n, every)
     return Solution(
         t=t_arr, u=u_arr, w=w_arr, e=np.asarray(r(t_arr)) - w_arr, method="euler", K=K,
-        error_estimate=math.nan, error_kind="none", final_state=fin, nfev=n,
+        error_estimate=math.nan, error_kind="none", final_state=fin, initial_state=state, nfev=n,
         message=f"{n} fixed steps of {dt:g}; no error estimate (method 'euler-halving' estimates one)",
         _dense=lambda times: (np.interp(times, t_arr, u_arr), np.interp(times, t_arr, w_arr)),
     )

@@ -18,7 +18,7 @@ from ..errors import ParameterError
 from ..operators.program import plays_program
 from ..signals.kernels import phi1 as _phi1
 from ..signals.program import signal_program
-from ..work import DENSE_POINT, PYTHON_EVAL, REFERENCE_EVAL, WorkCapExceeded, charge, remaining
+from ..work import DENSE, DENSE_POINT, PYTHON, PYTHON_EVAL, REFERENCE, REFERENCE_EVAL, WorkCapExceeded, charge, remaining
 from .solution import Event, EventList, Solution
 
 EPS = np.finfo(float).eps
@@ -82,6 +82,15 @@ class _SmoothPiece:
         if t <= self.t_a:
             return self.u_a
         return float(self.sol.sol(min(t, self.sol.t[-1]))[0])
+
+    def u_many(self, t: np.ndarray) -> np.ndarray:
+        """``u`` at many times (the same interpolant, element by element the same arithmetic)."""
+        t = np.asarray(t, dtype=float)
+        out = np.full(t.shape, float(self.u_a))
+        after = t > self.t_a
+        if after.any():
+            out[after] = self.sol.sol(np.minimum(t[after], self.sol.t[-1]))[0]
+        return out
 
     def w_of_u(self, u: float) -> float:
         return float(self.branch(u))
@@ -288,7 +297,7 @@ class ReferenceSolver:
                                 u0, w0, states0, float(t_end), self.h_min_rel, self.max_events, max_evals)
         if status == event_loop.TOO_MANY_EVENTS:
             raise ParameterError("t_end", f"a horizon the solver covers within {self.max_events} events", t_end)
-        charge(REFERENCE_EVAL * nfev)  # raises WorkCapExceeded past an active meter's cap
+        charge(REFERENCE_EVAL * nfev, REFERENCE)  # raises WorkCapExceeded past an active meter's cap
         if status == event_loop.WORK_CAP:
             raise WorkCapExceeded(f"the reference solver reached the per-case work cap after {nfev} evaluations "
                                   f"(t = {float(t_arr[-1]):.6g} of t_end = {t_end:g})")
@@ -305,7 +314,8 @@ class ReferenceSolver:
         return Solution(
             t=t_arr, u=u_arr, w=w_arr, e=e_arr, method="reference", K=K, error_estimate=err, error_kind="budget",
             final_state=float(states[0]) if plays.scalar else states, events=EventList(evs), nfev=int(nfev),
-            _dense=dense, dense_cost=DENSE_POINT,
+            initial_state=float(states0[0]) if plays.scalar else states0.copy(),
+            _dense=dense, dense_cost=DENSE_POINT, dense_kind=DENSE,
         )
 
     def _initial_arrays(self, u0: float, state0):
@@ -318,6 +328,7 @@ class ReferenceSolver:
         curves, the stop, SaturatingBurst, CallableSignal); also the tests' independent check."""
         op, r, K = self.op, self.r, self.K
         state = op.initial_state(u0, state0)
+        start = state.copy() if isinstance(state, np.ndarray) else state
         t, u = 0.0, float(u0)
         w = op.output(state, u)
         windows = self._windows(t_end)
@@ -396,10 +407,10 @@ class ReferenceSolver:
             if n_events > self.max_events:
                 raise ParameterError("t_end", f"a horizon the solver covers within {self.max_events} events", t_end)
             if self._python_work() > room:
-                charge(self._python_work())
+                charge(self._python_work(), PYTHON)
                 raise WorkCapExceeded(f"the reference solver reached the per-case work cap after {self.nfev} "
                                       f"evaluations (t = {t:.6g} of t_end = {t_end:g})")
-        charge(self._python_work())
+        charge(self._python_work(), PYTHON)
         if phase is not None:
             state = op.advance(phase[1], phase[2], u)
         t_arr, u_arr, w_arr = np.asarray(ts), np.asarray(us), np.asarray(ws)
@@ -409,7 +420,7 @@ class ReferenceSolver:
         err = 10.0 * amplification * self.err + 1e-15 * max(1.0, float(np.max(np.abs(u_arr))))
         return Solution(
             t=t_arr, u=u_arr, w=w_arr, e=e_arr, method="reference", K=K, error_estimate=err, error_kind="budget",
-            final_state=state, events=self.events, nfev=self.nfev, _dense=self._dense,
+            final_state=state, initial_state=start, events=self.events, nfev=self.nfev, _dense=self._dense,
         )
 
     def _integrate_piece(self, piece, d, t, g, t_win, x_end, tol, h_min, h):
@@ -501,10 +512,23 @@ class ReferenceSolver:
         idx = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(seg) - 1)
         u_out = np.empty(times.shape)
         w_out = np.empty(times.shape)
-        for k, (tt, i) in enumerate(zip(times.ravel(), idx.ravel())):
-            t_a, t_b, u_a, w_a, s, smooth = seg[i]
-            p = smooth if smooth is not None else _Piece(self.r, self.K, t_a, u_a, w_a, s)
-            uu = p.u(min(tt, t_b))
+        flat_t, flat_i = times.ravel(), idx.ravel()
+        smooth_u = {}  # a smooth piece's u at all its times at once (its DOP853 interpolant, vectorised)
+        for i in np.unique(flat_i):
+            piece = seg[i][5]
+            if piece is not None:
+                at = np.flatnonzero(flat_i == i)
+                smooth_u[int(i)] = (at, piece.u_many(np.minimum(flat_t[at], seg[i][1])))
+        done = np.zeros(flat_t.shape, dtype=bool)
+        for at, uu in smooth_u.values():
+            for k, u in zip(at, uu.tolist()):
+                u_out.flat[k] = u
+                w_out.flat[k] = seg[flat_i[k]][5].w_of_u(u)
+            done[at] = True
+        for k in np.flatnonzero(~done):
+            t_a, t_b, u_a, w_a, s, _smooth = seg[flat_i[k]]
+            p = _Piece(self.r, self.K, t_a, u_a, w_a, s)
+            uu = p.u(min(flat_t[k], t_b))
             u_out.flat[k] = uu
             w_out.flat[k] = p.w_of_u(uu)
         return u_out, w_out

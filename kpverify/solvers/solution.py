@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import finite_array
-from ..work import PYTHON_DENSE_POINT, charge
+from ..work import PYTHON_DENSE, PYTHON_DENSE_POINT, charge
 
 
 @dataclass(frozen=True)
@@ -61,7 +61,9 @@ class Solution:
     Built once by a solver and never changed.  ``error_estimate`` bounds |u - u_exact| and
     |w - w_exact| over the horizon, ``error_estimate_u`` |u - u_exact| alone (smaller for
     forward Euler with steep curves), ``error_kind`` says how they were obtained
-    (``ERROR_KINDS``; docs/solvers.md); ``final_state`` is the operator's exact state at t_end.
+    (``ERROR_KINDS``; docs/solvers.md); ``final_state`` is the operator's exact state at t_end,
+    ``initial_state`` the state at t = 0 the solver started from (w0 projected by (rv); None when the
+    method does not record it).
     """
 
     t: np.ndarray
@@ -74,6 +76,7 @@ class Solution:
     error_kind: str = "none"
     error_estimate_u: float | None = None
     final_state: object = None
+    initial_state: object = None
     events: list = field(default_factory=list)
     nfev: int = 0
     status: int = 0
@@ -81,6 +84,7 @@ class Solution:
     _dense: object = None
     #: work units ``at`` charges per point (kpverify.work: compiled closed forms are cheap)
     dense_cost: float = PYTHON_DENSE_POINT
+    dense_kind: str = PYTHON_DENSE
 
     def __post_init__(self):
         if self.error_kind not in ERROR_KINDS:
@@ -103,7 +107,7 @@ class Solution:
             raise ParameterTypeError("times", "a number or a 1-dimensional array", f"shape {times.shape}")
         if times.size and (times.min() < self.t[0] - 1e-12 or times.max() > self.t[-1] * (1 + 1e-12) + 1e-12):
             raise ParameterError("times", f"values in [{self.t[0]}, {self.t[-1]}]", f"[{times.min()}, {times.max()}]")
-        charge(self.dense_cost * times.size)
+        charge(self.dense_cost * times.size, self.dense_kind)
         return self._dense(np.clip(times, self.t[0], self.t[-1]))
 
     def error_at(self, r, times) -> np.ndarray:
