@@ -8,7 +8,10 @@ cases).  The solvers' prices are measured apart, on the MSMA model under the Fig
 periods: the price per closed-form evaluation, the Python of the solve included; dense output at 4001
 points; forward Euler steps); the Python prices (per draw and measured case, the Python loop's) are then
 fitted to what CPU time is left (non-negative least squares; a draw and its case come together, so only
-their sum is determined).  Last, the floor of any case: Hypothesis's own cost of drawing a flat tuple
+their sum is determined).  Then the Python loop (smooth curves, the sine train, the Fig. 4 burst), whose
+prices each signal declares (``Signal.work_costs``) and whose dense output is charged one constant per point:
+microseconds per charged unit for one solve and for 4001 dense points, kind by kind.  Last, the floor of any
+case: Hypothesis's own cost of drawing a flat tuple
 of k floats for a test that does nothing (k = 1, 10, 40), against which the fitted per-case price is
 what the strategies and measurements add.  It prints the prices in microseconds
 and, for each claim, the microseconds of CPU per unit with the constants in kpverify.work and with the
@@ -55,6 +58,36 @@ def measure_solver_prices() -> dict:
     steps = solve(op, r, K=10, u0=0.0, t_end=0.2, method="euler", dt=1e-6).nfev
     per_step = _cpu_per_call(lambda: solve(op, r, K=10, u0=0.0, t_end=0.2, method="euler", dt=1e-6), 5) / steps
     return {work.REFERENCE: per_eval, work.DENSE: per_point, work.EULER: per_step}
+
+
+def python_loop_prices() -> list:
+    """(name, us per charged unit of a solve, us per dense point, units charged per dense point)."""
+    from kpverify.curves import PiecewiseLinear, TanhCurve
+    from kpverify.operators import GeneralizedPlay, MSMAModel
+    from kpverify.signals import PiecewiseLinearSignal, SaturatingBurst, SineTrain
+    from kpverify.solvers import solve
+    from kpverify.work import WorkMeter
+
+    tanh = GeneralizedPlay(TanhCurve(0.0, 3.0, -0.4, 0.8), TanhCurve(0.0, 3.0, 0.6, 0.8))
+    flat = GeneralizedPlay(PiecewiseLinear([-6, -5, 5, 6], [0, 1, 1, 2]), PiecewiseLinear([-6, 8, 9], [0, 1, 2]))
+    train = SineTrain(1.0, 0.5, 1.0, 0.5, 0.5, 1)
+    cases = [("tanh play, piecewise-linear r", tanh, PiecewiseLinearSignal([0.0, 0.7, 1.3, 2.0, 3.1],
+                                                                         [0.5, 2.6, 0.3, 2.9, 1.2]), 7.0, -0.3, 0.5, 3.1),
+             ("tanh play, sine train", tanh, train, 4.0, 0.0, None, train.piece_start(20)),
+             ("PL play, sine train", flat, train, 4.0, -4.0, 1.0, train.piece_start(40)),
+             ("PL play, Fig. 4 burst", flat, SaturatingBurst.paper_fig4(), 10.0, 0.0, None, 2.0),
+             ("MSMA, Fig. 4 burst", MSMAModel(), SaturatingBurst.paper_fig4(), 10.0, 0.0, None, 2.0)]
+    out = []
+    for name, op, r, K, u0, w0, T in cases:
+        with WorkMeter() as m:
+            sol = solve(op, r, K=K, u0=u0, w0=w0, t_end=T)
+        per_solve = _cpu_per_call(lambda: solve(op, r, K=K, u0=u0, w0=w0, t_end=T), 3)
+        ts = np.linspace(0.0, T, 4001)
+        with WorkMeter() as md:
+            sol.at(ts)
+        per_point = _cpu_per_call(lambda: sol.at(ts), 1) / ts.size
+        out.append((name, per_solve / max(m.units, 1e-9), per_point, md.units / ts.size))
+    return out
 
 
 def hypothesis_floor(k: int, n: int = 2000) -> float:
@@ -139,6 +172,10 @@ def main(argv=None) -> int:
     for name, r in (("now", ratios_cur), ("fitted", ratios_fit)):
         print(f"us per unit, {name}: median {np.median(r):.2f}, 10-90% {np.percentile(r, 10):.2f}-"
               f"{np.percentile(r, 90):.2f}, max/min {r.max() / r.min():.1f}")
+    print("\nthe Python loop, its declared prices against CPU:")
+    for name, solve_ratio, per_point, charged in python_loop_prices():
+        print(f"  {name:32s} solve {solve_ratio:5.2f} us per unit; dense output {per_point:8.2f} us per point, "
+              f"charged {charged:g} ({per_point / charged:.2g} us per unit)")
     floor = {k: hypothesis_floor(k) for k in (1, 10, 40)}
     print("Hypothesis alone, a case of k floats and a test that does nothing: " +
           ", ".join(f"k = {k}: {v:.2f} ms" for k, v in floor.items()) +
