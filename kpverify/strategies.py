@@ -62,18 +62,24 @@ def fixed_lists(elements: st.SearchStrategy, n: int) -> st.SearchStrategy[list]:
 
 
 _SAMPLED: dict = {}
+_PLAYS: dict = {}
+
+
+def _built_once(table: dict, key, build):
+    """``table[key]``, built by ``build()`` the first time (a table past 1024 entries starts afresh).  For the
+    strategies whose arguments lru_cache cannot key (values that compare equal but draw differently)."""
+    strategy = table.get(key)
+    if strategy is None:
+        if len(table) >= 1024:
+            table.clear()
+        strategy = table[key] = build()
+    return strategy
 
 
 def sampled(options: tuple) -> st.SearchStrategy:
     """``st.sampled_from(options)`` built once per tuple of options (see ``floats_in``); keyed by the
     options' types and reprs, so 1, 1.0, True and 0.0, -0.0 stay apart."""
-    key = tuple((type(o), repr(o)) for o in options)
-    strategy = _SAMPLED.get(key)
-    if strategy is None:
-        if len(_SAMPLED) >= 1024:
-            _SAMPLED.clear()
-        strategy = _SAMPLED[key] = st.sampled_from(tuple(options))
-    return strategy
+    return _built_once(_SAMPLED, tuple((type(o), repr(o)) for o in options), lambda: st.sampled_from(tuple(options)))
 
 
 def gains(lo: float = 1e-2, hi: float = 1e3) -> st.SearchStrategy[float]:
@@ -199,21 +205,13 @@ def curve_pairs(draw, *, lower: float | None = None, upper: float | None = None,
     return PiecewiseLinear(x, y_l, extrapolation=ext), PiecewiseLinear(x, y_r, extrapolation=ext)
 
 
-_PLAYS: dict = {}
-
-
 def generalized_plays(**kw) -> st.SearchStrategy[GeneralizedPlay]:
     """Generalized plays with piecewise-linear curves (see ``curve_pairs`` for the options).
 
     Built once per set of options (keyed by the options' types and reprs; see ``floats_in``).
     """
-    key = tuple(sorted((k, type(v), repr(v)) for k, v in kw.items()))
-    strategy = _PLAYS.get(key)
-    if strategy is None:
-        if len(_PLAYS) >= 1024:
-            _PLAYS.clear()
-        strategy = _PLAYS[key] = curve_pairs(**kw).map(lambda p: GeneralizedPlay(left=p[0], right=p[1]))
-    return strategy
+    return _built_once(_PLAYS, tuple(sorted((k, type(v), repr(v)) for k, v in kw.items())),
+                       lambda: curve_pairs(**kw).map(lambda p: GeneralizedPlay(left=p[0], right=p[1])))
 
 
 @st.composite

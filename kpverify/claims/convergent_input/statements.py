@@ -68,14 +68,20 @@ def repaired_statement(g: str) -> str:
     )
 
 
-TRAINS = (
-    f"  Hard cases (one case in {TRAIN_CASE_ODDS}): slowly converging oscillations r = R_inf + a_k sin(...) "
-    f"(SineTrain: |a| <= {TRAIN_AMP_MAX:g}, a_k = a (k+1)^-decay with decay in [{TRAIN_DECAY_LO:g}, 1], "
-    f"frequencies omega (k+1)^-chirp with chirp = decay (a sweep that never decays) or below, omega <= "
-    f"{OMEGA_MAX:g}, 1 or 2 half periods per piece) on plays with a flat exactly at level R_inf on gamma_l, "
-    f"gamma_r or both (swing a fraction of the flat: u drifts along it) or on the other plays with a swing "
-    f"inside the equilibrium interval; horizon {TRAIN_PIECES[0]} to {TRAIN_PIECES[1]} pieces."
-)
+def _trains(odds, where: str) -> str:
+    """The hard cases' sentence: one case in ``odds`` is a sine train, on the operators ``where`` says."""
+    return (
+        f"  Hard cases (one case in {odds}): slowly converging oscillations r = R_inf + a_k sin(...) "
+        f"(SineTrain: |a| <= {TRAIN_AMP_MAX:g}, a_k = a (k+1)^-decay with decay in [{TRAIN_DECAY_LO:g}, 1], "
+        f"frequencies omega (k+1)^-chirp with chirp = decay (a sweep that never decays) or below, omega <= "
+        f"{OMEGA_MAX:g}, 1 or 2 half periods per piece) on {where}; horizon {TRAIN_PIECES[0]} to "
+        f"{TRAIN_PIECES[1]} pieces."
+    )
+
+
+TRAINS = _trains(TRAIN_CASE_ODDS, "plays with a flat exactly at level R_inf on gamma_l, gamma_r or both (swing a "
+                 "fraction of the flat: u drifts along it) or on the other plays with a swing inside the equilibrium "
+                 "interval")
 TRAIN_READING = (
     "  Sine-train inputs never become constant: with eps = sup_{t >= T0} |r - R_inf| (T0 the start of the "
     "middle piece), H(u)(T0) inside [R_inf - eps, R_inf + eps] (checked with the error estimate; undecided "
@@ -113,10 +119,7 @@ LIMIT_NUMERICAL_REPAIRED = {
                  "(repairs convergent-input-limit.numerical-section)",
     "statement": repaired_statement("Gamma") + "  (Gamma_l, Gamma_r: the summed boundary curves of the "
                                                "vector-memory model.)",
-    "hypotheses": NUMERICAL_HYPOTHESES + f"  Only {LEVEL_INSIDE}." + TRAINS.replace(
-        f"one case in {TRAIN_CASE_ODDS})", f"one case in {TRAIN_CASE_ODDS_NUMERICAL})").replace(
-        "on plays with a flat exactly at level R_inf on gamma_l, gamma_r or both (swing a fraction of the flat: "
-        "u drifts along it) or on the other plays with a swing inside the equilibrium interval", "on the models"),
+    "hypotheses": NUMERICAL_HYPOTHESES + f"  Only {LEVEL_INSIDE}." + _trains(TRAIN_CASE_ODDS_NUMERICAL, "the models"),
     "rationale": (
         "Repairs convergent-input-limit.numerical-section the same way as the scalar repair: with vector memory "
         "the limit depends on every element's state, but every rest point has Gamma_r(u) <= R_inf <= "
