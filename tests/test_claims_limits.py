@@ -296,3 +296,13 @@ def test_rest_level_needs_w0_at_R_and_U_inside_the_equilibrium_interval(peak, w0
     op, r = case.build()
     sol = D.solve_case(case, 0, D.REFERENCE)
     assert D.limits.rest_level_omega(op, r, 1.0, case, 2.0, sol) is None, why
+
+
+def test_rest_level_range_sees_a_crossing_inside_a_piece_that_ends_in_a_jump():
+    """U's extremes on a linear piece of r lie at its ends or where r - R changes sign inside; with a jump at the
+    piece's end, the sign at the end is the left limit's (else the dip of U inside the piece would be missed)."""
+    from kpverify.dynamics.limits import _integral_range
+
+    r = Sum([PiecewiseLinearSignal([0.0, 2.0], [0.0, 2.0]), Step(-2.0, 2.0)])  # r = t on [0, 2), then 0
+    lo, hi, end = _integral_range(r, 1.0, 1.0, 0.0, 2.0)  # U = t^2/2 - t: min -1/2 at t = 1, U(2) = 0
+    assert lo == pytest.approx(-0.5, abs=1e-15) and hi == 0.0 and end == pytest.approx(0.0, abs=1e-15)

@@ -253,7 +253,9 @@ def _integral_range(r, R: float, K: float, u0: float, tb: float) -> tuple[float,
     knots = sorted({0.0, float(tb), *(float(x) for x in r.breakpoints(0.0, tb) if 0.0 < x < tb)})
     ts = list(knots)
     for a, b in zip(knots, knots[1:]):
-        ga, gb = float(r(a)) - R, float(r(b)) - R
+        # r's one-sided values inside the piece (r may jump at a knot: a step, or a sum with one)
+        ga = float(r(math.nextafter(a, b))) - R
+        gb = float(r(math.nextafter(b, a))) - R
         if ga * gb < 0.0:
             ts.append(a + ga / (ga - gb) * (b - a))
     values = [u0 + K * (float(r.integral(0.0, t)) - R * t) for t in sorted(ts)]
