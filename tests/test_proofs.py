@@ -422,3 +422,36 @@ def test_a_ramped_step_makes_a_sum_aperiodic():
 
     assert BallSignal(Sum([Step(1.0, 0.0, rise=0.5), Sine(0.0, 1.0, 2 * math.pi, 0.0)])).period() is None
     assert BallSignal(Sum([Step(1.0, 0.0), Sine(0.0, 1.0, 2 * math.pi, 0.0)])).period() is not None
+
+
+def test_an_equilibrium_on_the_knot_ending_its_piece_is_proved():
+    """gamma_r reaches R exactly at its knot v and stays flat there: the perturbed solution's limit u_eq of the
+    piece before v overlaps v in ball arithmetic; the terminal analysis encloses both outcomes (u_eq short of v, or
+    an exact rest at v) instead of giving up (a quick-profile counterexample of constant-input-stability)."""
+    from types import SimpleNamespace
+
+    from kpverify.cases import case_from_dict
+    from kpverify.claims import CLAIMS
+    from kpverify.curves import PiecewiseLinear
+    from kpverify.engine import counterexample_record
+    from kpverify.operators import GeneralizedPlay
+    from kpverify.scenario import Scenario
+    from kpverify.signals import Constant
+
+    R, v = 0.5698351243740593, 0.16281332649541536
+    op = GeneralizedPlay(
+        PiecewiseLinear([-0.7884004599373433, 0.0, 1.9778060436550573, 3.072868377802542],
+                        [0.37459934438860426, R, R, 3.8550221268165124]),
+        PiecewiseLinear([-0.625587133441928, v, 2.1406193701504725, 3.2356817042979573],
+                        [0.37459934438860426, R, R, 3.8550221268165124]))
+    d = Scenario.make(op, Constant(R), K=10.0, u0=0.0, w0=R, t_end=2.0).to_dict()
+    d["second"] = {"u0": 0.0, "w0": R - 1e-6}  # the perturbed solution: w0 just below R
+    case = case_from_dict(d)
+    claim = CLAIMS["constant-input-stability.as-stated"]
+    ev = claim.evaluate(case)
+    assert ev.decided and ev.lhs == pytest.approx(v, abs=1e-12)
+    rec = counterexample_record(claim, case, ev, SimpleNamespace(to_dict=lambda: {"certified": True}))
+    res = prove_counterexample(rec)
+    assert res.status == "proved", res.reason
+    lo, hi = res.violation_enclosure
+    assert lo <= v <= hi and hi - lo < 1e-15

@@ -419,6 +419,27 @@ def newton(f, fp, X):
     return X
 
 
+def _past_knot(flow, R, v, group, d):
+    """With r = R: the limit of u if it reaches the knot v moving in direction d (the modes past v), "short"
+    if e at v is proved of sign -d there (then u cannot reach v), or None when that is not decided."""
+    flow.u = v
+    for i, mode in group:
+        flow.modes[i] = mode
+    alpha, beta = flow.linear_form()
+    e_v = R - alpha - beta * v
+    if e_v.is_zero():
+        return v  # an exact rest at the knot
+    if d * e_v < 0:
+        return "short"
+    if not (d * e_v > 0) or not beta > 0:
+        return None
+    u_eq = (R - alpha) / beta
+    v2, _ = flow.next_play_event()
+    if v2 is None or d * (v2 - u_eq) > 0:
+        return u_eq
+    return None
+
+
 def terminal(flow, max_steps: int = 10000, limit=None):
     """After ``run()`` with r constant from the flow's end on: ("rest"|"converge", u_lim) or ("diverge", rate).
 
@@ -458,7 +479,12 @@ def terminal(flow, max_steps: int = 10000, limit=None):
             if exact_eq(v, u_eq):
                 return "converge", u_eq
             if not (d * (v - u_eq) < 0):
-                raise NotProved("the equilibrium of a branch piece cannot be ordered against its end")
+                # u_eq and the knot v overlap: u tends to u_eq if it lies short of v, else it reaches v and the
+                # next piece decides; enclose both (the limit is one of them)
+                beyond = _past_knot(flow, R, v, group, d)
+                if beyond is None:
+                    raise NotProved("the equilibrium of a branch piece cannot be ordered against its end")
+                return "converge", u_eq if beyond == "short" else hull(u_eq, beyond)
         flow.u = v
         for i, mode in group:
             flow.modes[i] = mode
