@@ -342,24 +342,32 @@ def test_euler_close_to_reference_for_small_dt():
     u, w = ref.at(eul.t[::20])
     assert np.max(np.abs(u - eul.u[::20])) < 1e-3 and np.max(np.abs(w - eul.w[::20])) < 1e-3
 
-
-def test_dense_output_of_smooth_pieces_is_the_per_point_evaluation_bitwise():
-    """Solution.at evaluates a smooth piece's interpolant at all its times at once: the numbers must be
-    those of evaluating it point by point (the Python loop's dense output before it was vectorised)."""
+@pytest.mark.parametrize("kind", ["smooth", "linear"])
+def test_python_loop_dense_output_is_the_per_point_evaluation_bitwise(kind):
+    """Solution.at groups the times by piece (a smooth piece evaluates its interpolant at all of them at once):
+    the numbers must be those of evaluating each time alone, in any order of the times."""
     from kpverify.curves import TanhCurve
     from kpverify.operators import GeneralizedPlay
+    from kpverify.signals import SineTrain
     from kpverify.solvers.reference import _Piece
 
-    op = GeneralizedPlay(TanhCurve(0.0, 3.0, -0.4, 0.8), TanhCurve(0.0, 3.0, 0.6, 0.8))
-    r = PiecewiseLinearSignal([0.0, 0.7, 1.3, 2.0, 3.1], [0.5, 2.6, 0.3, 2.9, 1.2])
-    sol = solve(op, r, K=7.0, u0=-0.3, t_end=3.1)
-    times = np.concatenate([np.linspace(0.0, 3.1, 1501), sol.t, [3.1, 0.0]])
+    if kind == "smooth":
+        op = GeneralizedPlay(TanhCurve(0.0, 3.0, -0.4, 0.8), TanhCurve(0.0, 3.0, 0.6, 0.8))
+        r, T = PiecewiseLinearSignal([0.0, 0.7, 1.3, 2.0, 3.1], [0.5, 2.6, 0.3, 2.9, 1.2]), 3.1
+    else:  # the sine train has no compiled form: linear pieces in the Python loop
+        op = GeneralizedPlay(PiecewiseLinear([-6, -5, 5, 6], [0, 1, 1, 2]), PiecewiseLinear([-6, 8, 9], [0, 1, 2]))
+        r, T = SineTrain(1.0, 0.5, 1.0, 0.5, 0.5, 1), 60.0
+    sol = solve(op, r, K=7.0, u0=-0.3, t_end=T)
+    times = np.concatenate([np.linspace(0.0, T, 1501), sol.t, [T, 0.0]])
+    np.random.default_rng(0).shuffle(times)
     u, w = sol.at(times)
     seg = sol._dense.__self__.segments  # the Python loop's pieces (t_a, t_b, u_a, w_a, s, smooth piece or None)
-    assert sum(s[5] is not None for s in seg) >= 2  # smooth pieces, several of them
+    smooth = sum(s[5] is not None for s in seg)
+    assert (smooth >= 2) if kind == "smooth" else (smooth == 0 and len(seg) >= 10)
     starts = np.asarray([s[0] for s in seg])
     for t, uu, ww in zip(times, u, w):
-        t_a, t_b, u_a, w_a, s, smooth = seg[min(max(int(np.searchsorted(starts, t, side="right")) - 1, 0), len(seg) - 1)]
-        p = smooth if smooth is not None else _Piece(r, 7.0, t_a, u_a, w_a, s)
+        t_a, t_b, u_a, w_a, s, sm = seg[min(max(int(np.searchsorted(starts, t, side="right")) - 1, 0), len(seg) - 1)]
+        p = sm if sm is not None else _Piece(r, 7.0, t_a, u_a, w_a, s)
         ref = p.u(min(t, t_b))
         assert uu == ref and ww == p.w_of_u(ref)
+    assert sol.at(np.array([]))[0].shape == (0,)

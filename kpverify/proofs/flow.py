@@ -419,12 +419,17 @@ def newton(f, fp, X):
     return X
 
 
-def _past_knot(flow, R, v, group, d):
-    """With r = R: the limit of u if it reaches the knot v moving in direction d (the modes past v), "short"
-    if e at v is proved of sign -d there (then u cannot reach v), or None when that is not decided."""
+def _cross(flow, v, group):
+    """Move the flow to the play event at v: u = v, the elements of ``group`` in their new modes."""
     flow.u = v
     for i, mode in group:
         flow.modes[i] = mode
+
+
+def _past_knot(flow, R, v, group, d):
+    """With r = R: the limit of u if it reaches the knot v moving in direction d (the flow is moved past v),
+    "short" if e at v is proved of sign -d there (then u cannot reach v), or None when that is not decided."""
+    _cross(flow, v, group)
     alpha, beta = flow.linear_form()
     e_v = R - alpha - beta * v
     if e_v.is_zero():
@@ -485,7 +490,5 @@ def terminal(flow, max_steps: int = 10000, limit=None):
                 if beyond is None:
                     raise NotProved("the equilibrium of a branch piece cannot be ordered against its end")
                 return "converge", u_eq if beyond == "short" else hull(u_eq, beyond)
-        flow.u = v
-        for i, mode in group:
-            flow.modes[i] = mode
+        _cross(flow, v, group)
     raise NotProved("too many branch pieces in the terminal analysis")

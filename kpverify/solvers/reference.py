@@ -513,22 +513,17 @@ class ReferenceSolver:
         u_out = np.empty(times.shape)
         w_out = np.empty(times.shape)
         flat_t, flat_i = times.ravel(), idx.ravel()
-        smooth_u = {}  # a smooth piece's u at all its times at once (its DOP853 interpolant, vectorised)
-        for i in np.unique(flat_i):
-            piece = seg[i][5]
-            if piece is not None:
-                at = np.flatnonzero(flat_i == i)
-                smooth_u[int(i)] = (at, piece.u_many(np.minimum(flat_t[at], seg[i][1])))
-        done = np.zeros(flat_t.shape, dtype=bool)
-        for at, uu in smooth_u.values():
-            for k, u in zip(at, uu.tolist()):
+        if flat_t.size == 0:
+            return u_out, w_out
+        order = np.argsort(flat_i, kind="stable")
+        for at in np.split(order, np.flatnonzero(np.diff(flat_i[order])) + 1):  # the times of one piece
+            t_a, t_b, u_a, w_a, s, smooth = seg[flat_i[at[0]]]
+            if smooth is not None:  # its DOP853 interpolant at all its times at once
+                p, uu = smooth, smooth.u_many(np.minimum(flat_t[at], t_b)).tolist()
+            else:
+                p = _Piece(self.r, self.K, t_a, u_a, w_a, s)
+                uu = [p.u(min(flat_t[k], t_b)) for k in at]
+            for k, u in zip(at, uu):
                 u_out.flat[k] = u
-                w_out.flat[k] = seg[flat_i[k]][5].w_of_u(u)
-            done[at] = True
-        for k in np.flatnonzero(~done):
-            t_a, t_b, u_a, w_a, s, _smooth = seg[flat_i[k]]
-            p = _Piece(self.r, self.K, t_a, u_a, w_a, s)
-            uu = p.u(min(flat_t[k], t_b))
-            u_out.flat[k] = uu
-            w_out.flat[k] = p.w_of_u(uu)
+                w_out.flat[k] = p.w_of_u(u)
         return u_out, w_out
