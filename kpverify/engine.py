@@ -38,12 +38,13 @@ from .work import CASE, CASES, DRAW, DRAWS, WorkCapExceeded, WorkMeter, charge
 #: 1000, passes from the 200th case on of up to max_examples/8 above), so a far larger ceiling would
 #: spend most of a budget climbing.  Both are counts, so a profile gives the same cases, verdicts and
 #: counterexamples on every machine, under any load and with any number of workers.  ``shrink_budget``
-#: (default: the work budget) bounds the units shrinking may spend after the first counterexample: the
-#: quick profile halves it (shrinking with its certifications and proofs is two thirds of a refuted
-#: claim's CPU), so a quick counterexample is less shrunk and now and then certified but not proved.
+#: (default: the work budget) bounds the units shrinking may spend after the first counterexample, its
+#: certifications and proof attempts included: the profiles give it a quarter to a third of the search
+#: budget (shrinking is most of a refuted claim's CPU), so a quick counterexample is less shrunk and now
+#: and then certified but not proved.
 PROFILES = {
-    "quick": {"max_examples": 500, "work_budget": 1_800_000, "shrink_budget": 900_000},
-    "default": {"max_examples": 2000, "work_budget": 7_000_000},
+    "quick": {"max_examples": 500, "work_budget": 1_400_000, "shrink_budget": 500_000},
+    "default": {"max_examples": 2000, "work_budget": 6_000_000, "shrink_budget": 1_500_000},
     "thorough": {"max_examples": 100_000, "work_budget": 500_000_000},
 }
 

@@ -3,14 +3,18 @@
 A time budget would make the cases a search tries (and so possibly its verdict) depend on the
 machine's load; the engine budgets *work units* instead, charged by the solvers while a
 ``WorkMeter`` is active.  A unit is about 1 us of CPU on the calibration machine (x86_64, 2026-12;
-bench/bench_solvers.py measures the costs): 0.5 per closed-form evaluation of the compiled reference
-solver (``Solution.nfev``), 20 per evaluation of its Python loop (smooth or callable kinds), 0.15
-per dense-output point of a compiled solution (6 for the Python loop's), and 0.1 per step of the
-compiled forward Euler.  The engine also charges the Python work around the solvers, which no
-solver counts: ``DRAW`` per case Hypothesis draws (its own engine and the strategy's Python, rejected
-draws included) and ``CASE`` per case the claim measures (the measurement's Python and the engine's
-bookkeeping), so that a budget stands for CPU time also for claims that solve little or nothing.
-The count is exact and the same on every machine and in every process.
+bench/bench_work_units.py measures every price below and fits the Python loop's): 0.5 per closed-form
+evaluation of the compiled reference solver (``Solution.nfev``), 0.15 per dense-output point of a
+compiled solution, 0.1 per step of the compiled forward Euler.  The reference solver's Python loop
+(smooth or callable curves, the stop, signals without a compiled form) is charged per event, per
+smooth piece and its right-hand sides, per evaluation of e = r - w, plus the signal's own prices per
+evaluation, closed form and enclosure of r' (``Signal.work_prices``): ``python_loop_units``.  The
+engine also charges the Python work around the solvers, which no solver counts: ``DRAW`` per case
+Hypothesis draws (its own engine and the strategy's Python, rejected draws included) and ``CASE`` per
+case the claim measures (the measurement's Python and the engine's bookkeeping), so that a budget
+stands for CPU time also for claims that solve little or nothing; the proof checker charges
+``PROOF_BRACKET`` per bracket its event search examines.  The count is exact and the same on
+every machine and in every process.
 """
 
 from __future__ import annotations
@@ -19,10 +23,24 @@ import contextvars
 import math
 
 REFERENCE_EVAL = 0.5
-PYTHON_EVAL = 20.0
 DENSE_POINT = 0.15
-PYTHON_DENSE_POINT = 6.0
 EULER_STEP = 0.1
+#: the Python loop, besides the signal's prices: per event and element of a sum of plays (branches and
+#: states are built element by element); per smooth piece (a DOP853 integration set up) and per
+#: right-hand side it evaluates; per evaluation of e = r - w (the root searches); per dense point on a
+#: linear piece (plus the signal's closed form) and on a smooth piece (its interpolant)
+PY_EVENT = 60.0
+PY_SMOOTH_PIECE = 90.0
+PY_SMOOTH_RHS = 6.0
+PY_G = 17.0
+PY_DENSE_LINEAR = 1.5
+PY_DENSE_SMOOTH = 3.0
+#: per bracket the proof checker's event search examines (kpverify.proofs.flow; Arb ball arithmetic): proofs
+#: run on every significant violation and shrink step, so a shrinking budget must count them
+PROOF_BRACKET = 60.0
+#: (evaluation, closed form ``exp_integral``, enclosure ``derivative_bounds``) of a signal that declares
+#: no ``work_prices``, in units
+SIGNAL_PRICES = (1.0, 5.0, 5.0)
 #: per draw of a case: Hypothesis's engine and the strategy's Python (3-4 ms for the operator and
 #: numerical-section claims' draws of 20-60 choices, 2026-12)
 DRAW = 3000.0
@@ -38,8 +56,27 @@ PYTHON_DENSE = "python-dense-point"
 EULER = "euler-step"
 DRAWS = "draw"
 CASES = "case"
+PROOF = "proof"
 OTHER = "other"
-KINDS = (REFERENCE, PYTHON, DENSE, PYTHON_DENSE, EULER, DRAWS, CASES, OTHER)
+KINDS = (REFERENCE, PYTHON, DENSE, PYTHON_DENSE, EULER, DRAWS, CASES, PROOF, OTHER)
+
+
+def signal_prices(r) -> tuple[float, float, float]:
+    """The signal's (evaluation, closed form, enclosure of r') prices (``Signal.work_prices``)."""
+    return tuple(getattr(r, "work_prices", SIGNAL_PRICES))
+
+
+def python_loop_units(counts: dict, r) -> float:
+    """Units of the reference solver's Python loop for its ``counts`` (``Solution.work_counts``) on the
+    signal ``r``."""
+    p_eval, p_exp, p_bounds = signal_prices(r)
+    return (PY_EVENT * counts["events"] * counts["elements"] + PY_SMOOTH_PIECE * counts["smooth_pieces"] + (PY_SMOOTH_RHS + p_eval) * counts["smooth_rhs"]
+            + (PY_G + p_eval) * counts["g"] + p_exp * counts["linear_evals"] + p_bounds * counts["bounds"])
+
+
+def python_dense_units(linear_points: int, smooth_points: int, r) -> float:
+    """Units of the Python loop's dense output: points on linear pieces (a closed form each) and on smooth ones."""
+    return linear_points * (PY_DENSE_LINEAR + signal_prices(r)[1]) + smooth_points * PY_DENSE_SMOOTH
 
 _ACTIVE: contextvars.ContextVar["WorkMeter | None"] = contextvars.ContextVar("kpverify_work", default=None)
 

@@ -94,12 +94,14 @@ def _check(name):
         stored = math.inf if stored == "inf" else float(stored)
         if math.isinf(stored):
             assert lo == math.inf
+        elif data["claim"] in LARGEST_INCREASE:
+            # the largest increase of |u1 - u2| is a sup over time pairs: the checker encloses its own witness
+            # pair (a lower bound), the claim sampled others, so both are held to a dense float evaluation
+            dense = dense_largest_increase(data)
+            assert lo <= dense * (1 + 1e-6) + 1e-9 and stored <= dense * (1 + 1e-6) + 1e-9
         else:  # the stored float violation lies in (or just above, for a sup) the enclosure
             assert stored <= hi * (1 + 1e-6) + 1e-9
-            # the largest increase of |u1 - u2| is a sup over time pairs: the checker's witness pairs and the
-            # claim's sampled ones differ, so its lower bound is held to a dense float evaluation instead
-            bound = dense_largest_increase(data) if data["claim"] in LARGEST_INCREASE else stored
-            assert lo <= bound * (1 + 1e-6) + 1e-9
+            assert lo <= stored * (1 + 1e-6) + 1e-9
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
@@ -111,6 +113,7 @@ def test_committed_counterexample(name):
 
 
 SAME = "the first initial state"  # a tamper value: the second state made equal to the first (violation 0)
+SAME_U0 = "the first initial u0"  # a tamper value: the second state's u0 made the first's
 
 
 def tampered(name, path, value):
@@ -118,6 +121,8 @@ def tampered(name, path, value):
     if value is SAME:
         d["case"]["second"] = copy.deepcopy(d["case"]["initial"])
         return d
+    if value is SAME_U0:
+        value = d["case"]["initial"]["u0"]
     node = d["case"]
     for k in path[:-1]:
         node = node[k]
@@ -128,10 +133,10 @@ def tampered(name, path, value):
 @pytest.mark.parametrize("name, path, value", [
     ("monotonicity-step.as-stated", ["second"], SAME),  # the two states coincide: violation 0
     ("poincare-nonexpansive.as-stated", ["second", "w0"], 0.0),
-    ("periodic-uniqueness.as-stated", ["second", "u0"], -0.249999),  # u0 of both the same
+    ("periodic-uniqueness.as-stated", ["second", "u0"], SAME_U0),  # u0 of both the same
     ("constant-input-limit.numerical-section", ["initial", "u0"], 4.0),  # rests at u2 = 4: distance 0
     ("boundedness.as-stated", ["operator", "left", "y"], [1.0, 1.0]),  # w may reach r: no drift left
-    ("periodic-contraction.as-stated", ["second", "w0"], 0.0),
+    ("periodic-contraction.as-stated", ["second"], SAME),
     ("periodic-lyapunov-stability.as-stated", ["K"], 0.1),  # small K: the deviation stays below the bound
     # x = x_p: the exact periodic u_p next to the file's x_p drifts from x by rounding (2e-16): never proved
     ("periodic-stability.as-stated", ["second"], SAME),
@@ -455,3 +460,34 @@ def test_an_equilibrium_on_the_knot_ending_its_piece_is_proved():
     assert res.status == "proved", res.reason
     lo, hi = res.violation_enclosure
     assert lo <= v <= hi and hi - lo < 1e-15
+
+
+def test_a_ramp_to_the_flat_level_with_an_inexact_slope_is_proved():
+    """r rises to R_inf = 0.05 at its knot t = 0.046875 with slope 1/15 (a ball in Arb): e must be exactly 0 there
+    (r's knot value), not a ball around it, or the event search splits forever (a quick-profile counterexample of
+    convergent-input-limit.strongest, shrunk less than the committed one)."""
+    from types import SimpleNamespace
+
+    from kpverify.cases import case_from_dict
+    from kpverify.claims import CLAIMS
+    from kpverify.curves import PiecewiseLinear
+    from kpverify.engine import counterexample_record
+    from kpverify.operators import GeneralizedPlay
+    from kpverify.proofs.signals import BallSignal, value
+    from kpverify.scenario import Scenario
+    from kpverify.signals import PiecewiseLinearSignal
+
+    r = PiecewiseLinearSignal([0.0, 0.046875], [0.046875, 0.05])
+    atoms = BallSignal(r).atoms(arb(0))
+    assert value(atoms, arb(0.046875)) == arb(0.05) and value(atoms, arb(0.046875)).is_exact()
+    op = GeneralizedPlay(PiecewiseLinear([-0.2, 0.0, 0.2, 1.2], [0.0, 0.05, 0.05, 0.1]),
+                         PiecewiseLinear([-0.15, 0.05, 0.25, 1.25], [-0.0025, 0.0475, 0.0475, 0.0975]))
+    case = case_from_dict(Scenario.make(op, r, K=10.0, u0=0.01, w0=0.05, t_end=0.046875).to_dict())
+    claim = CLAIMS["convergent-input-limit.strongest"]
+    ev = claim.evaluate(case)
+    assert ev.decided and ev.violated
+    rec = counterexample_record(claim, case, ev, SimpleNamespace(to_dict=lambda: {"certified": True}))
+    res = prove_counterexample(rec)
+    assert res.status == "proved", res.reason
+    lo, hi = res.violation_enclosure
+    assert lo <= ev.lhs - ev.rhs <= hi

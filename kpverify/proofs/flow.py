@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from flint import arb, ctx
 
+from ..work import PROOF, PROOF_BRACKET, charge
 from .balls import NotProved, exact_eq, hull, interval, sign
 from .signals import deriv, is_constant, kernel, phi, value
 
@@ -221,6 +222,13 @@ class Flow:
 
     # ------------------------------------------------------------------ the run
     def run(self):
+        """Enclose the solution up to t_end (NotProved if it cannot); charges its brackets (kpverify.work)."""
+        try:
+            return self._run()
+        finally:
+            charge(PROOF_BRACKET * self.calls, PROOF)
+
+    def _run(self):
         cur_k, atoms, n_ev = None, None, 0
         while self.k < len(self.bps):
             s_lim = self.bps[self.k]

@@ -1,7 +1,8 @@
 """Ball closed forms of the supported inputs r(t) (arXiv:2603.03891, docs/proofs.md).
 
 A signal is cut at its breakpoints into pieces on which it is a finite sum of *atoms*:
-``("poly", a, b, s0)`` = a + b (t - s0) and ``("sin", A, omega, phi)`` = A sin(omega t + phi).
+``("poly", a, b, s0[, (s1, v1)])`` = a + b (t - s0) (v1 exactly at the piece's end knot s1) and
+``("sin", A, omega, phi)`` = A sin(omega t + phi).
 On a piece every atom has an exact integral against e^{-lam (t - s)}.  Supported: Constant,
 Step, Sine, PiecewiseLinearSignal (periodic or not) and Sum of them; anything else raises
 ``Unsupported``.  Only the validated signal objects' parameters are read.
@@ -125,7 +126,8 @@ class BallSignal:
                     out.append(("poly", vs[-1], arb(0), arb(0)))
                 else:
                     slope = (vs[j + 1] - vs[j]) / (ts[j + 1] - ts[j])
-                    out.append(("poly", vs[j], slope, base + ts[j]))
+                    # the piece's end knot and its exact value: a ball slope would blur r there
+                    out.append(("poly", vs[j], slope, base + ts[j], (base + ts[j + 1], vs[j + 1])))
         return out
 
     def tail_start(self):
@@ -317,7 +319,10 @@ def value(atoms, t: arb) -> arb:
     out = arb(0)
     for a in atoms:
         if a[0] == "poly":
-            out += a[1] + a[2] * (t - a[3])
+            if len(a) > 4 and t.is_exact() and a[4][0].is_exact() and t == a[4][0]:
+                out += a[4][1]  # r at the piece's end knot: exactly the knot's value (r is continuous there)
+            else:
+                out += a[1] + a[2] * (t - a[3])
         elif a[0] == "burst":
             out += _burst(a, t)[0]
         else:

@@ -28,9 +28,10 @@ class Signal(ABC):
     """
 
     kind: str = ""
-    #: work units (kpverify.work, ~1 us each) the reference solver's Python loop charges per closed-form
-    #: evaluation and per ``derivative_bounds`` call with this signal (the compiled loop: its own cost)
-    work_costs: tuple[float, float] = (20.0, 5.0)
+    #: work units (kpverify.work, ~1 us each) the reference solver's Python loop charges per evaluation r(t),
+    #: per closed form ``exp_integral`` and per ``derivative_bounds`` with this signal (the compiled loop: its
+    #: own prices); bench/bench_work_units.py measures them
+    work_prices: tuple[float, float, float] = (1.0, 5.0, 5.0)
 
     # --- evaluation ------------------------------------------------------------------------
     # A valid float time (the solvers' hot path: thousands of calls) goes straight to the

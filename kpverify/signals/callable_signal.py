@@ -41,8 +41,8 @@ class CallableSignal(Signal):
     """
 
     kind = "callable"
-    #: adaptive quadrature of a Python function per evaluation (~100 us; kpverify.work)
-    work_costs = (100.0, 10.0)
+    #: a Python function per evaluation, adaptive quadrature per closed form (~100 us; kpverify.work)
+    work_prices = (5.5, 95.0, 0.5)
 
     def __init__(self, func: Callable, lipschitz, bounds=None, period=None, limit=None, name="callable",
                  check_horizon=10.0, check_resolution=1e-3, *, breakpoints: Sequence[float] = ()):

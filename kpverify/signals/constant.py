@@ -14,6 +14,7 @@ class Constant(Signal):
     """r(t) = value."""
 
     kind = "constant"
+    work_prices = (0.3, 0.6, 0.4)  # kpverify.work; bench/bench_work_units.py
 
     def __init__(self, value):
         self.value = finite_float("value", value)

@@ -24,6 +24,7 @@ class PiecewiseLinearSignal(Signal):
     """
 
     kind = "piecewise_linear"
+    work_prices = (0.4, 3.0, 1.2)  # kpverify.work; bench/bench_work_units.py
 
     def __init__(self, t, values, period=None):
         tk = check_reals("t", t, min_len=1)

@@ -39,8 +39,9 @@ class SaturatingBurst(Signal):
     """
 
     kind = "saturating_burst"
-    #: quadrature per evaluation (~0.3 ms) and branch and bound per derivative enclosure (~2.5 ms)
-    work_costs = (300.0, 2500.0)
+    #: ~20 us an evaluation, quadrature per closed form (~0.15 ms), branch and bound per enclosure of r' (1.2 ms
+    #: on short windows, ~4 ms on the solver's, which span whole pulses; bench/bench_work_units.py fits it in situ)
+    work_prices = (20.0, 150.0, 3500.0)
 
     def __init__(self, a1, a2, n, h, sigma, mu, omega):
         self.a1 = finite_float("a1", a1)

@@ -27,6 +27,7 @@ class Sine(Signal):
     """
 
     kind = "sine"
+    work_prices = (1.0, 3.5, 3.0)  # kpverify.work; bench/bench_work_units.py
 
     def __init__(self, offset, amplitude, omega, phase=0.0):
         self.offset = finite_float("offset", offset)

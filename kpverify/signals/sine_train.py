@@ -67,7 +67,7 @@ class SineTrain(Signal):
     """
 
     kind = "sine_train"
-    work_costs = (25.0, 10.0)
+    work_prices = (1.0, 4.2, 3.7)
 
     def __init__(self, offset, amplitude, omega, decay, chirp=0.0, half_periods=1):
         self.offset = finite_float("offset", offset)

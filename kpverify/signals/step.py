@@ -22,6 +22,7 @@ class Step(Signal):
     """
 
     kind = "step"
+    work_prices = (0.4, 3.0, 0.9)  # kpverify.work; bench/bench_work_units.py
 
     def __init__(self, value, t0, rise=0.0, initial=0.0):
         self.value = finite_float("value", value)

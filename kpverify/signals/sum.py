@@ -8,6 +8,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
+from ..work import signal_prices
 from .arguments import check_interval
 from .base import Signal, family
 
@@ -55,10 +56,10 @@ class Sum(Signal):
         self.terms: tuple[Signal, ...] = tuple(terms)
 
     @property
-    def work_costs(self) -> tuple[float, float]:
-        """The terms' costs added (kpverify.work)."""
-        costs = [t.work_costs for t in self.terms]
-        return (sum(c[0] for c in costs), sum(c[1] for c in costs))
+    def work_prices(self) -> tuple[float, float, float]:
+        """The terms' prices added (kpverify.work)."""
+        prices = [signal_prices(t) for t in self.terms]
+        return tuple(sum(p[k] for p in prices) for k in range(3))
 
     @property
     def _is_constant(self):

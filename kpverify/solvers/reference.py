@@ -18,7 +18,8 @@ from ..errors import ParameterError
 from ..operators.program import plays_program
 from ..signals.kernels import phi1 as _phi1
 from ..signals.program import signal_program
-from ..work import DENSE, DENSE_POINT, PYTHON, PYTHON_EVAL, REFERENCE, REFERENCE_EVAL, WorkCapExceeded, charge, remaining
+from ..work import (DENSE, DENSE_POINT, PYTHON, PYTHON_DENSE, REFERENCE, REFERENCE_EVAL, WorkCapExceeded, charge,
+                    python_dense_units, python_loop_units, remaining)
 from .solution import Event, EventList, Solution
 
 EPS = np.finfo(float).eps
@@ -74,6 +75,7 @@ class _SmoothPiece:
             (t_a, t_win), [u_a], method="DOP853", rtol=self.RTOL, atol=self.RTOL * scale, dense_output=True,
         )
         self.nfev = int(self.sol.nfev)
+        self.ng = 0
         self.err = 10 * self.RTOL * scale * max(1.0, K * (t_win - t_a))
         self.t_limit = t_win
         self._t_left = math.nextafter(t_win, -math.inf)
@@ -96,6 +98,7 @@ class _SmoothPiece:
         return float(self.branch(u))
 
     def g(self, t: float, u: float | None = None) -> float:
+        self.ng += 1
         if u is None:
             u = self.u(t)
         tr = self._t_left if t >= self.t_limit else t
@@ -105,12 +108,13 @@ class _SmoothPiece:
 class _Piece:
     """The linear ODE on one piece of the branch, started at (t_a, u_a, w_a)."""
 
-    __slots__ = ("r", "K", "t_a", "u_a", "w_a", "s", "lam", "nfev", "t_limit", "_t_left")
+    __slots__ = ("r", "K", "t_a", "u_a", "w_a", "s", "lam", "nfev", "ng", "t_limit", "_t_left")
 
     def __init__(self, r, K, t_a, u_a, w_a, s, t_limit=math.inf):
         self.r, self.K, self.t_a, self.u_a, self.w_a, self.s = r, K, t_a, u_a, w_a, s
         self.lam = K * s
         self.nfev = 0
+        self.ng = 0
         # r is evaluated as its left limit at the window end (a jump of r there must not mask a turn)
         self.t_limit = t_limit
         self._t_left = math.nextafter(t_limit, -math.inf) if math.isfinite(t_limit) else t_limit
@@ -127,6 +131,7 @@ class _Piece:
         return self.w_a + self.s * (u - self.u_a)
 
     def g(self, t: float, u: float | None = None) -> float:
+        self.ng += 1
         if u is None:
             u = self.u(t)
         tr = self._t_left if t >= self.t_limit else t
@@ -177,6 +182,9 @@ class ReferenceSolver:
         self.err = 0.0
         self.nfev = 0
         self.nbounds = 0
+        # what the Python loop's work units count (``work_counts``; kpverify.work.python_loop_units)
+        self.counts = {"events": 0, "smooth_pieces": 0, "smooth_rhs": 0, "g": 0, "linear_evals": 0}
+        self.elements = max(1, len(getattr(op, "elements", ())))
         self.segments: list[tuple] = []  # (t_a, t_b, u_a, w_a, s)
         self.events: list[Event] = []
         self.max_flat_time = 0.0
@@ -186,10 +194,14 @@ class ReferenceSolver:
         self.nbounds += 1
         return _derivative_bounds(self.r, a, b)
 
+    def work_counts(self) -> dict:
+        """The Python loop's counts so far: events, smooth pieces and their right-hand sides, evaluations of
+        e = r - w, closed-form evaluations on linear pieces, enclosures of r' (and the operator's elements)."""
+        return dict(self.counts, bounds=self.nbounds, elements=self.elements)
+
     def _python_work(self) -> float:
-        """Work units of the Python loop: the signal's declared costs (``Signal.work_costs``)."""
-        per_eval, per_bounds = getattr(self.r, "work_costs", (PYTHON_EVAL, PYTHON_EVAL))
-        return per_eval * self.nfev + per_bounds * self.nbounds
+        """Work units of the Python loop so far (``kpverify.work.python_loop_units``)."""
+        return python_loop_units(self.work_counts(), self.r)
 
     # --- root isolation ------------------------------------------------
     def _excluded(self, piece, d, a, b, ga, gb, tol):
@@ -385,6 +397,13 @@ class ReferenceSolver:
             w_new = piece.w_of_u(u_new) if event != "rest" else w
             self.err += 8 * EPS * (abs(u) + abs(u_new) + abs(w) * (t_new - t) * K + abs(w_new))
             self.nfev += piece.nfev
+            c = self.counts
+            c["g"] += piece.ng
+            if isinstance(piece, _SmoothPiece):
+                c["smooth_pieces"] += 1
+                c["smooth_rhs"] += piece.nfev
+            else:
+                c["linear_evals"] += piece.nfev
             self._record(t, t_new, u, w, s, piece)
             t, u, w = t_new, u_new, w_new
             ts.append(t), us.append(u), ws.append(w)
@@ -404,6 +423,7 @@ class ReferenceSolver:
                 state = op.advance(state_s, u_s, u)
                 phase = None
             n_events += 1
+            self.counts["events"] = n_events
             if n_events > self.max_events:
                 raise ParameterError("t_end", f"a horizon the solver covers within {self.max_events} events", t_end)
             if self._python_work() > room:
@@ -421,6 +441,7 @@ class ReferenceSolver:
         return Solution(
             t=t_arr, u=u_arr, w=w_arr, e=e_arr, method="reference", K=K, error_estimate=err, error_kind="budget",
             final_state=state, initial_state=start, events=self.events, nfev=self.nfev, _dense=self._dense,
+            dense_cost=self._dense_units, dense_kind=PYTHON_DENSE, work_counts=self.work_counts(),
         )
 
     def _integrate_piece(self, piece, d, t, g, t_win, x_end, tol, h_min, h):
@@ -503,12 +524,24 @@ class ReferenceSolver:
             self.max_flat_time = max(self.max_flat_time, t - self._flat_since)
             self._flat_since = None
 
+    def _dense_units(self, times: np.ndarray) -> float:
+        """Work units of ``_dense`` at ``times``: a closed form per point on a linear piece, the interpolant on a
+        smooth one (``work.python_dense_units``)."""
+        seg = self.segments
+        if not seg or times.size == 0:
+            return 0.0
+        smooth = _memo(self, "smooth_segments", lambda: np.asarray([s[5] is not None for s in seg]))
+        starts = _memo(self, "segment_starts", lambda: np.asarray([s[0] for s in seg]))
+        idx = np.clip(np.searchsorted(starts, times.ravel(), side="right") - 1, 0, len(seg) - 1)
+        n_smooth = int(np.count_nonzero(smooth[idx]))
+        return python_dense_units(times.size - n_smooth, n_smooth, self.r)
+
     def _dense(self, times: np.ndarray):
         seg = self.segments
         if not seg:
             u0 = self.events[0].u if self.events else 0.0
             return np.full(times.shape, u0), np.full(times.shape, 0.0)
-        starts = np.asarray([s[0] for s in seg])
+        starts = _memo(self, "segment_starts", lambda: np.asarray([s[0] for s in seg]))
         idx = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(seg) - 1)
         u_out = np.empty(times.shape)
         w_out = np.empty(times.shape)

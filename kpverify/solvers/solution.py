@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import finite_array
-from ..work import PYTHON_DENSE, PYTHON_DENSE_POINT, charge
+from ..work import DENSE, DENSE_POINT, charge
 
 
 @dataclass(frozen=True)
@@ -82,9 +82,11 @@ class Solution:
     status: int = 0
     message: str = "The solver reached t_end."
     _dense: object = None
-    #: work units ``at`` charges per point (kpverify.work: compiled closed forms are cheap)
-    dense_cost: float = PYTHON_DENSE_POINT
-    dense_kind: str = PYTHON_DENSE
+    #: work units ``at`` charges per point, or a function of the times giving the units (kpverify.work)
+    dense_cost: object = DENSE_POINT
+    dense_kind: str = DENSE
+    #: what the Python loop's work units count (events, pieces, evaluations; ``work.python_loop_units``)
+    work_counts: dict | None = None
 
     def __post_init__(self):
         if self.error_kind not in ERROR_KINDS:
@@ -107,8 +109,10 @@ class Solution:
             raise ParameterTypeError("times", "a number or a 1-dimensional array", f"shape {times.shape}")
         if times.size and (times.min() < self.t[0] - 1e-12 or times.max() > self.t[-1] * (1 + 1e-12) + 1e-12):
             raise ParameterError("times", f"values in [{self.t[0]}, {self.t[-1]}]", f"[{times.min()}, {times.max()}]")
-        charge(self.dense_cost * times.size, self.dense_kind)
-        return self._dense(np.clip(times, self.t[0], self.t[-1]))
+        times = np.clip(times, self.t[0], self.t[-1])
+        cost = self.dense_cost
+        charge(cost(times) if callable(cost) else cost * times.size, self.dense_kind)
+        return self._dense(times)
 
     def error_at(self, r, times) -> np.ndarray:
         """e = r - w at arbitrary times for the signal r."""
