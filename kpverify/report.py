@@ -318,7 +318,7 @@ def render_audit(entries, *, meta: dict) -> str:
     lines += [
         f"kpverify {meta.get('kpverify_version')}, profile **{meta.get('profile')}** "
         f"(up to {settings.get('max_examples', '?')} cases per claim"
-        + (f", work budget {work:g} solver units per claim" if work is not None else "")
+        + (f", work budget {work:g} work units per claim" if work is not None else "")
         + (f", {shrink:g} more for shrinking" if shrink is not None else "")
         + (f", time budget {num(budget)} s per claim" if budget is not None else "") + f"), seed {meta.get('seed')}"
         + (f", claims file `{meta['claims_file']}`" if meta.get("claims_file") else "") + "." + took,

@@ -306,3 +306,36 @@ def test_rest_level_range_sees_a_crossing_inside_a_piece_that_ends_in_a_jump():
     r = Sum([PiecewiseLinearSignal([0.0, 2.0], [0.0, 2.0]), Step(-2.0, 2.0)])  # r = t on [0, 2), then 0
     lo, hi, end = _integral_range(r, 1.0, 1.0, 0.0, 2.0)  # U = t^2/2 - t: min -1/2 at t = 1, U(2) = 0
     assert lo == pytest.approx(-0.5, abs=1e-15) and hi == 0.0 and end == pytest.approx(0.0, abs=1e-15)
+
+
+def test_a_drift_is_pointwise_or_a_mean_over_periods_and_holds_as_it_says():
+    """drift_rate's bound |u'|/K >= |delta| holds at every t when it comes from the ranges of r and H; from the
+    mean of a periodic r it holds only on average over each period (an independent re-derivation found the
+    strongest boundedness counterexample labelled pointwise: u' reaches -32.96 there, against K delta = 37.67)."""
+    import numpy as np
+
+    from kpverify import solve
+    from kpverify.curves import PiecewiseLinear
+    from kpverify.dynamics import drift_over_periods, drift_rate
+    from kpverify.operators import GeneralizedPlay
+    from kpverify.signals import Sine
+
+    x = [0.0, 0.333333, 0.856645, 1.0, 2.402009, 4.467609]
+    op = GeneralizedPlay(PiecewiseLinear(x, [2.002100578773883] * 4 + [2.348993267939679, 2.7532875766609086]),
+                         PiecewiseLinear(x, [1.9521005787738832] * 6))
+    K = 50.0
+    sine = Sine(1.1986396493457854, 0.14428708384094746, 0.2131424930834019, 0.8149831532871832)
+    ramp = PiecewiseLinearSignal([0.0, 5.0], [0.5, 0.9])  # not periodic: only the ranges bound the drift
+    for r, on_average, t_end in ((sine, True, 2 * 2 * np.pi / sine.omega), (ramp, False, 10.0)):
+        delta = drift_rate(op, r)
+        assert delta < 0 and drift_over_periods(op, r) is on_average
+        sol = solve(op, r, K=K, u0=0.0, w0=2.002100578773883, t_end=t_end)
+        t = np.linspace(0.0, t_end, 4001)
+        u, w = sol.at(t)
+        slope = K * (np.asarray(r(t)) - w)  # u'
+        assert (slope.max() <= K * delta * (1 - 1e-9)) is not on_average  # the pointwise bound: only if claimed
+        if on_average:  # the mean rate over every period
+            T = 2 * np.pi / r.omega
+            for a in np.linspace(0.0, T, 7):
+                ua, ub = sol.at(np.array([a, a + T]))[0]
+                assert (ub - ua) / T <= K * delta * (1 - 1e-9)

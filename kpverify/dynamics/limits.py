@@ -205,16 +205,29 @@ def trajectory_consistent(op, R: float, u0: float, w0, lim: Limit, sol) -> tuple
 
 
 def drift_rate(op, r) -> float:
-    """A proven lower bound delta of |u'|/K in a fixed direction (>0: unbounded), or 0."""
+    """A proven drift delta of u in a fixed direction (sign: up or down), or 0: |u'|/K >= |delta| at every t
+    (from the ranges of r and H), or, for a periodic r, on average over every period (from its mean:
+    ``drift_over_periods``); either way u is unbounded (docs/dynamics.md)."""
+    up, down = _drift_bounds(op, r, periodic=True)
+    return max(up, down, 0.0) * (1 if up >= down else -1)
+
+
+def drift_over_periods(op, r) -> bool:
+    """True when ``drift_rate`` holds only on average over every period of r (its mean), not at every t."""
+    return abs(drift_rate(op, r)) > max(*_drift_bounds(op, r, periodic=False), 0.0)
+
+
+def _drift_bounds(op, r, periodic: bool) -> tuple[float, float]:
+    """(up, down): lower bounds of (r - w) and (w - r), at every t or, with ``periodic``, also of their means."""
     r_lo, r_hi = r.bounds
     w_lo, w_hi = op.output_range
     up = r_lo - w_hi
     down = w_lo - r_hi
-    if r.period is not None:
+    if periodic and r.period is not None:
         mean = r.integral(0.0, r.period) / r.period
         up = max(up, mean - w_hi)
         down = max(down, w_lo - mean)
-    return max(up, down, 0.0) * (1 if up >= down else -1)
+    return up, down
 
 
 def invariant_interval(op, r, u0: float):

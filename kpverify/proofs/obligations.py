@@ -101,32 +101,37 @@ def _ev(record, key, default=None):
 
 
 def drift(record, case, steps):
-    """|r - H| >= delta > 0 with a fixed sign for all t (output bounds of H against r): u drifts at K delta."""
+    """|r - H| >= delta > 0 with a fixed sign for all t, or on average over every period of r (output bounds of H
+    against r, or against its mean): u drifts at K delta."""
     st = Setting(case)
     r_lo, r_hi = st.sig.bounds()
     w_lo, w_hi = st.op.output_bounds()
-    cands = []
+    cands = []  # (delta, from the mean of r over a period)
     if w_hi is not None:
-        cands.append(r_lo - w_hi)
+        cands.append((r_lo - w_hi, False))
     if w_lo is not None:
-        cands.append(w_lo - r_hi)
+        cands.append((w_lo - r_hi, False))
     T = st.sig.period()
     if T is not None:
         mean = st.sig.mean()
         if w_hi is not None:
-            cands.append(mean - w_hi)
+            cands.append((mean - w_hi, True))
         if w_lo is not None:
-            cands.append(w_lo - mean)
-    cands = [c for c in cands if c > 0]
+            cands.append((w_lo - mean, True))
+    cands = [c for c in cands if c[0] > 0]
     if not cands:
         raise NotProved("no proven drift: r - H(u) has no proven fixed sign bound")
-    delta = max(cands, key=lambda c: float(c.lower().mid()))
-    steps.append("H(u)(t) lies in [inf Gamma_r, sup Gamma_l] and r in [inf r, sup r] (mean over a period): "
-                 f"|u'|/K >= delta = {float(delta.mid()):.6g} > 0 with a fixed sign for all t")
+    delta, on_average = max(cands, key=lambda c: float(c[0].lower().mid()))
+    if on_average:
+        steps.append("H(u)(t) lies in [inf Gamma_r, sup Gamma_l] and r has mean m over a period T: |u(t + T) - u(t)|"
+                     f"/(K T) >= delta = {float(delta.mid()):.6g} > 0 with a fixed sign for all t (a mean rate)")
+    else:
+        steps.append("H(u)(t) lies in [inf Gamma_r, sup Gamma_l] and r in [inf r, sup r]: "
+                     f"|u'|/K >= delta = {float(delta.mid()):.6g} > 0 with a fixed sign for all t")
     if record["claim"] == "periodic-existence":
         steps.append("hence u(t + T) - u(t) >= K T delta > 0: no T-periodic solution")
         return st.K * T * delta
-    steps.append("hence u is unbounded (drift rate K delta)")
+    steps.append("hence u is unbounded (drift rate K delta" + (", on average over every period)" if on_average else ")"))
     return st.K * delta
 
 

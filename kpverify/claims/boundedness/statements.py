@@ -33,7 +33,7 @@ class BoundednessTexts:
         "Bounded = sup_t |u(t)| < infinity over t in [0, infinity).  Decided by proof only: a proven drift "
         "(refutes) or an invariant interval (confirms); other cases are undecided."
     )
-    quantity = "proven drift rate K*delta of u"
+    quantity = "proven drift rate K*delta of u (at every t, or on average over every period of r)"
     bound = "0 (a bounded solution cannot drift)"
 
 
