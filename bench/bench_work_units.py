@@ -137,7 +137,8 @@ def _loop_features(counts: dict, prices: tuple) -> tuple[list, float]:
     """(the counts multiplying LOOP_PRICES, the units of the signal's own prices)."""
     p_eval, p_exp, p_bounds = prices
     x = [counts["events"] * counts["elements"], counts["smooth_pieces"], counts["smooth_rhs"], counts["g"]]
-    signal = p_eval * (counts["smooth_rhs"] + counts["g"]) + p_exp * counts["linear_evals"] + p_bounds * counts["bounds"]
+    signal = (p_eval * (counts["smooth_rhs"] + counts["g"]) + p_exp * counts["linear_evals"]
+              + p_bounds * counts["bounds"])
     return x, signal
 
 
@@ -280,21 +281,20 @@ def main(argv=None) -> int:
     rows = []
     cap = engine.CASE_CAP_SHARE * engine.PROFILES["default"]["work_budget"]
     engine.run_claim(CLAIMS[keys[0]], max_examples=5, seed=0, prove=False)  # compile the kernels
-    loop_log = PythonLoopLog().__enter__()
-    for key in keys:
-        loop_log.claim = key
-        claim = CLAIMS[key]
-        meter = work.WorkMeter()
-        gc.collect()
-        cpu = time.process_time()
-        with meter:
-            res = engine.run_claim(claim, max_examples=args.cases, seed=claim_seed(args.seed, key), prove=False,
-                                   phases=[Phase.generate], case_cap=cap)
-        cpu = time.process_time() - cpu
-        counts = counts_of(meter.by_kind, prices)
-        rows.append((key, res.cases, cpu, counts))
-        print(f"  {key:55s} {res.cases:4d} cases {cpu:6.2f} s", flush=True)
-    loop_log.__exit__()
+    with PythonLoopLog() as loop_log:
+        for key in keys:
+            loop_log.claim = key
+            claim = CLAIMS[key]
+            meter = work.WorkMeter()
+            gc.collect()
+            cpu = time.process_time()
+            with meter:
+                res = engine.run_claim(claim, max_examples=args.cases, seed=claim_seed(args.seed, key), prove=False,
+                                       phases=[Phase.generate], case_cap=cap)
+            cpu = time.process_time() - cpu
+            counts = counts_of(meter.by_kind, prices)
+            rows.append((key, res.cases, cpu, counts))
+            print(f"  {key:55s} {res.cases:4d} cases {cpu:6.2f} s", flush=True)
 
     a = np.array([[r[3].get(k, 0.0) for k in kinds] for r in rows])
     b = np.array([r[2] * 1e6 for r in rows])
@@ -338,7 +338,8 @@ def main(argv=None) -> int:
             print(f"  {key:55s} {n:6d} {cpu / 1e3:8.1f} {cpu / max(units, 1e-9):16.2f} {cpu / max(pred, 1e-9):7.2f}")
     print("\nthe Python loop's dense output at 4001 points:")
     for name, per_point, charged in python_dense_prices():
-        print(f"  {name:34s} {per_point:8.2f} us per point, charged {charged:.3g} ({per_point / charged:.2f} us per unit)")
+        print(f"  {name:34s} {per_point:8.2f} us per point, charged {charged:.3g} "
+              f"({per_point / charged:.2f} us per unit)")
     per_bracket, runs, brackets = proof_bracket_price()
     print(f"\nthe proof checker on the committed counterexamples: {per_bracket:.1f} us per bracket ({runs} flows, "
           f"{brackets} brackets; work.PROOF_BRACKET {work.PROOF_BRACKET:g})")

@@ -70,8 +70,8 @@ def python_loop_units(counts: dict, r) -> float:
     """Units of the reference solver's Python loop for its ``counts`` (``Solution.work_counts``) on the
     signal ``r``."""
     p_eval, p_exp, p_bounds = signal_prices(r)
-    return (PY_EVENT * counts["events"] * counts["elements"] + PY_SMOOTH_PIECE * counts["smooth_pieces"] + (PY_SMOOTH_RHS + p_eval) * counts["smooth_rhs"]
-            + (PY_G + p_eval) * counts["g"] + p_exp * counts["linear_evals"] + p_bounds * counts["bounds"])
+    return (PY_EVENT * counts["events"] * counts["elements"] + PY_SMOOTH_PIECE * counts["smooth_pieces"]
+            + (PY_SMOOTH_RHS + p_eval) * counts["smooth_rhs"] + (PY_G + p_eval) * counts["g"] + p_exp * counts["linear_evals"] + p_bounds * counts["bounds"])
 
 
 def python_dense_units(linear_points: int, smooth_points: int, r) -> float:

@@ -316,7 +316,7 @@ def test_a_drift_is_pointwise_or_a_mean_over_periods_and_holds_as_it_says():
 
     from kpverify import solve
     from kpverify.curves import PiecewiseLinear
-    from kpverify.dynamics import drift_over_periods, drift_rate
+    from kpverify.dynamics import drift, drift_rate
     from kpverify.operators import GeneralizedPlay
     from kpverify.signals import Sine
 
@@ -328,14 +328,15 @@ def test_a_drift_is_pointwise_or_a_mean_over_periods_and_holds_as_it_says():
     ramp = PiecewiseLinearSignal([0.0, 5.0], [0.5, 0.9])  # not periodic: only the ranges bound the drift
     for r, on_average, t_end in ((sine, True, 2 * 2 * np.pi / sine.omega), (ramp, False, 10.0)):
         delta = drift_rate(op, r)
-        assert delta < 0 and drift_over_periods(op, r) is on_average
+        assert delta < 0 and drift(op, r) == (delta, on_average)
         sol = solve(op, r, K=K, u0=0.0, w0=2.002100578773883, t_end=t_end)
         t = np.linspace(0.0, t_end, 4001)
         u, w = sol.at(t)
         slope = K * (np.asarray(r(t)) - w)  # u'
         assert (slope.max() <= K * delta * (1 - 1e-9)) is not on_average  # the pointwise bound: only if claimed
-        if on_average:  # the mean rate over every period
-            T = 2 * np.pi / r.omega
+        if on_average:  # u' peaks at K (sup r - w0) = -32.9587 (w stays at w0 on gamma_l's flat): the README's -33.0
+            assert slope.max() == pytest.approx(K * (r.offset + r.amplitude - 2.002100578773883), rel=1e-4)
+            T = 2 * np.pi / r.omega  # the mean rate over every period
             for a in np.linspace(0.0, T, 7):
                 ua, ub = sol.at(np.array([a, a + T]))[0]
                 assert (ub - ua) / T <= K * delta * (1 - 1e-9)

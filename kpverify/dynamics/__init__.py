@@ -4,7 +4,7 @@ No Hypothesis and no claim prose here; every claim, figure and sweep reads these
 """
 
 from .inputs import burst_tail_start, constant_after
-from .limits import (Limit, Omega, boundary_pair, constant_input_limit, drift_over_periods, drift_rate,
+from .limits import (Limit, Omega, boundary_pair, constant_input_limit, drift, drift_rate,
                      equilibrium_interval, exact_gap, invariant_interval, limit_from, limit_from_state, omega_limit,
                      trajectory_consistent, u1_u2)
 from .memo import Memo, memo_key
@@ -23,7 +23,7 @@ __all__ = [
     "Iteration", "Verified", "iterate_poincare", "verify_periodic", "n_periods", "period_of",
     "Orbit", "steady_state", "period_max_abs_e",
     "Limit", "boundary_pair", "u1_u2", "equilibrium_interval", "exact_gap", "limit_from", "constant_input_limit",
-    "limit_from_state", "trajectory_consistent", "drift_rate", "drift_over_periods", "invariant_interval", "Omega",
+    "limit_from_state", "trajectory_consistent", "drift_rate", "drift", "invariant_interval", "Omega",
     "omega_limit",
     "Memo", "memo_key", "constant_after", "burst_tail_start",
 ]

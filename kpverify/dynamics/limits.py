@@ -205,29 +205,25 @@ def trajectory_consistent(op, R: float, u0: float, w0, lim: Limit, sol) -> tuple
 
 
 def drift_rate(op, r) -> float:
-    """A proven drift delta of u in a fixed direction (sign: up or down), or 0: |u'|/K >= |delta| at every t
-    (from the ranges of r and H), or, for a periodic r, on average over every period (from its mean:
-    ``drift_over_periods``); either way u is unbounded (docs/dynamics.md)."""
-    up, down = _drift_bounds(op, r, periodic=True)
-    return max(up, down, 0.0) * (1 if up >= down else -1)
+    """A proven drift delta of u in a fixed direction (sign: up or down), or 0 (``drift``)."""
+    return drift(op, r)[0]
 
 
-def drift_over_periods(op, r) -> bool:
-    """True when ``drift_rate`` holds only on average over every period of r (its mean), not at every t."""
-    return abs(drift_rate(op, r)) > max(*_drift_bounds(op, r, periodic=False), 0.0)
-
-
-def _drift_bounds(op, r, periodic: bool) -> tuple[float, float]:
-    """(up, down): lower bounds of (r - w) and (w - r), at every t or, with ``periodic``, also of their means."""
+def drift(op, r) -> tuple[float, bool]:
+    """(delta, over_periods): |u'|/K >= |delta| at every t (from the ranges of r and H), or, when
+    ``over_periods``, only on average over every period of a periodic r (from its mean: u(t + T) - u(t) =
+    K int (r - w)); delta = 0: no proven drift.  Either way u is unbounded (docs/dynamics.md)."""
     r_lo, r_hi = r.bounds
     w_lo, w_hi = op.output_range
     up = r_lo - w_hi
     down = w_lo - r_hi
-    if periodic and r.period is not None:
+    pointwise = max(up, down, 0.0)
+    if r.period is not None:
         mean = r.integral(0.0, r.period) / r.period
         up = max(up, mean - w_hi)
         down = max(down, w_lo - mean)
-    return up, down
+    size = max(up, down, 0.0)
+    return size * (1 if up >= down else -1), size > pointwise
 
 
 def invariant_interval(op, r, u0: float):

@@ -131,7 +131,8 @@ def drift(record, case, steps):
     if record["claim"] == "periodic-existence":
         steps.append("hence u(t + T) - u(t) >= K T delta > 0: no T-periodic solution")
         return st.K * T * delta
-    steps.append("hence u is unbounded (drift rate K delta" + (", on average over every period)" if on_average else ")"))
+    steps.append("hence u is unbounded (drift rate K delta" + (", on average over every period)" if on_average
+                                                                 else ")"))
     return st.K * delta
 
 

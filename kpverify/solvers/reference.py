@@ -183,7 +183,7 @@ class ReferenceSolver:
         self.nfev = 0
         self.nbounds = 0
         # what the Python loop's work units count (``work_counts``; kpverify.work.python_loop_units)
-        self.counts = {"events": 0, "smooth_pieces": 0, "smooth_rhs": 0, "g": 0, "linear_evals": 0}
+        self.counts = {"events": 0, "smooth_pieces": 0, "smooth_rhs": 0, "g": 0}
         self.elements = max(1, len(getattr(op, "elements", ())))
         self.segments: list[tuple] = []  # (t_a, t_b, u_a, w_a, s)
         self.events: list[Event] = []
@@ -197,7 +197,9 @@ class ReferenceSolver:
     def work_counts(self) -> dict:
         """The Python loop's counts so far: events, smooth pieces and their right-hand sides, evaluations of
         e = r - w, closed-form evaluations on linear pieces, enclosures of r' (and the operator's elements)."""
-        return dict(self.counts, bounds=self.nbounds, elements=self.elements)
+        # every evaluation not on a smooth piece is a closed form on a linear one
+        return dict(self.counts, linear_evals=self.nfev - self.counts["smooth_rhs"], bounds=self.nbounds,
+                    elements=self.elements)
 
     def _python_work(self) -> float:
         """Work units of the Python loop so far (``kpverify.work.python_loop_units``)."""
@@ -349,7 +351,7 @@ class ReferenceSolver:
         wi = 0
         phase = None  # (d, state at phase start, u at phase start, branch)
         h = t_end / 64.0
-        n_events = 0
+        n_events = self.counts["events"] = 0
         room = remaining()
         while t < t_end:
             while windows[wi + 1] <= t:
@@ -402,8 +404,6 @@ class ReferenceSolver:
             if isinstance(piece, _SmoothPiece):
                 c["smooth_pieces"] += 1
                 c["smooth_rhs"] += piece.nfev
-            else:
-                c["linear_evals"] += piece.nfev
             self._record(t, t_new, u, w, s, piece)
             t, u, w = t_new, u_new, w_new
             ts.append(t), us.append(u), ws.append(w)
@@ -422,8 +422,7 @@ class ReferenceSolver:
                 # a jump of r may reverse the motion: restart the phase from the exact state
                 state = op.advance(state_s, u_s, u)
                 phase = None
-            n_events += 1
-            self.counts["events"] = n_events
+            n_events = self.counts["events"] = n_events + 1
             if n_events > self.max_events:
                 raise ParameterError("t_end", f"a horizon the solver covers within {self.max_events} events", t_end)
             if self._python_work() > room:

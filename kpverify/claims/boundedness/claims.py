@@ -6,14 +6,14 @@ import math
 
 import numpy as np
 
-from ...dynamics import drift_over_periods, drift_rate, invariant_interval
+from ...dynamics import drift, invariant_interval
 from ..base import Claim, Evaluation, Undecided
 from . import statements as T
 from .setting import run_setting, setting_violations
 from .strategies import bounded_setting_scenarios, repaired_bounded_scenarios
 
 
-#: how the drift is proved (``dynamics.drift_over_periods``): at every t, or on average over every period of r
+#: how the drift is proved (``dynamics.drift``): at every t, or on average over every period of r
 DRIFT_PROOFS = {False: "drift: |r - w| >= delta with a fixed sign at every t",
                 True: "drift: the mean of r - w over every period of r is at least delta in size, with a fixed sign "
                       "(w stays in the range of the curves)"}
@@ -35,7 +35,7 @@ class Boundedness(T.BoundednessTexts, Claim):
         run = run_setting(case, method)
         run.require_hypotheses()
         op, r, u, sol = run.op, run.r, run.u, run.sol
-        delta = drift_rate(op, r)
+        delta, over_periods = drift(op, r)
         if delta != 0.0:
             measured = (u[-1] - u[0]) / case.t_end
             proven = case.K * abs(delta)
@@ -46,7 +46,7 @@ class Boundedness(T.BoundednessTexts, Claim):
                 raise Undecided("solver disagrees with the proven drift")
             return Evaluation(proven, 0.0, error_estimate=sol.error_estimate / case.t_end, scale=proven,
                               details={"delta": delta, "measured_rate": float(measured),
-                                       "u_end": float(u[-1]), "proof": DRIFT_PROOFS[drift_over_periods(op, r)]})
+                                       "u_end": float(u[-1]), "proof": DRIFT_PROOFS[over_periods]})
         box = invariant_interval(op, r, case.initial.u0)
         if box is None:
             raise Undecided("no proven drift and no invariant interval")
