@@ -34,6 +34,8 @@ import numpy as np
 from kpverify import MSMAModel, Play
 from kpverify.curves import PiecewiseLinear
 from kpverify.operators.generalized_play import GeneralizedPlay
+from kpverify.curves import TanhCurve
+from kpverify.operators.generalized_play import GeneralizedPlay
 from kpverify.operators.parallel import PrandtlIshlinskii
 from kpverify.signals import Sine
 from kpverify.solvers import solve
@@ -129,8 +131,8 @@ def euler_before(op, r, K, u0, t_end, dt):
 
 
 def compiled_ops():
-    return {"play": Play(0.5), "msma": MSMAModel(),
-            "pi30": PrandtlIshlinskii(np.linspace(0.05, 1.5, 30), np.full(30, 1.0 / 30), 0.1)}
+    return {"play": Play(0.5), "tanh-play": GeneralizedPlay(TanhCurve(-1.0, 1.0, -0.5, 0.5), TanhCurve(-1.0, 1.0, 0.5, 0.5)),
+            "msma": MSMAModel(), "pi30": PrandtlIshlinskii(np.linspace(0.05, 1.5, 30), np.full(30, 1.0 / 30), 0.1)}
 
 
 _COLD = """

@@ -50,6 +50,7 @@ def measure_solver_prices() -> dict:
     from kpverify.operators import MSMAModel
     from kpverify.signals import Sine
     from kpverify.solvers import solve
+    from kpverify.solvers.euler import work_units as euler_work_units
 
     op, r = MSMAModel(), Sine.paper_fig5(1.0)
     n50 = solve(op, r, K=10, u0=0.0, t_end=50.0).nfev
@@ -59,7 +60,29 @@ def measure_solver_prices() -> dict:
     per_point = _cpu_per_call(lambda: sol.at(ts), 300) / ts.size
     steps = solve(op, r, K=10, u0=0.0, t_end=0.2, method="euler", dt=1e-6).nfev
     per_step = _cpu_per_call(lambda: solve(op, r, K=10, u0=0.0, t_end=0.2, method="euler", dt=1e-6), 5) / steps
-    return {work.REFERENCE: per_eval, work.DENSE: per_point, work.EULER: per_step}
+    # the Python loop, per unit it is charged (solvers.euler.work_units): a stop and three plays of a callable curve
+    python_euler = []
+    for slow in python_euler_operators():
+        steps = solve(slow, r, K=10, u0=0.0, t_end=0.02, method="euler", dt=1e-6).nfev
+        units = euler_work_units(slow, steps)[0]
+        python_euler.append(_cpu_per_call(lambda: solve(slow, r, K=10, u0=0.0, t_end=0.02, method="euler", dt=1e-6), 2)
+                            / units)
+    return {work.REFERENCE: per_eval, work.DENSE: per_point, work.EULER: per_step,
+            work.PYTHON_EULER: float(np.mean(python_euler))}
+
+
+def python_euler_operators():
+    """Operators the compiled Euler does not cover: a stop, and a sum of three plays of a callable curve."""
+    from kpverify.curves import CallableCurve
+    from kpverify.operators import ParallelPlays
+    from kpverify.operators.generalized_play import GeneralizedPlay
+    from kpverify.operators.stop import Stop
+
+    def play(a):
+        return GeneralizedPlay(CallableCurve(lambda x, a=a: x + a, lipschitz=1.0),
+                               CallableCurve(lambda x, a=a: x - a, lipschitz=1.0))
+
+    return [Stop(0.5), ParallelPlays([play(0.1), play(0.3), play(0.6)], [0.3, 0.3, 0.4])]
 
 
 SIGNALS = ("constant", "step", "piecewise-linear", "sine", "sine train", "Fig. 4 burst", "callable")
@@ -271,7 +294,8 @@ def main(argv=None) -> int:
     # the units of each kind are a count times the kind's constant (no budget: the constants do not steer
     # the search, only the per-case cap, a little)
     prices = {work.REFERENCE: work.REFERENCE_EVAL, work.PYTHON: 1.0, work.DENSE: work.DENSE_POINT,
-              work.PYTHON_DENSE: 1.0, work.EULER: work.EULER_STEP, work.DRAWS: work.DRAW, work.CASES: work.CASE,
+              work.PYTHON_DENSE: 1.0, work.EULER: work.EULER_STEP, work.PYTHON_EULER: 1.0, work.DRAWS: work.DRAW,
+              work.CASES: work.CASE,
               work.PROOF: work.PROOF_BRACKET}
     current = dict(prices, **{work.PYTHON: 1.0})
     kinds = list(prices)

@@ -5,7 +5,8 @@ machine's load; the engine budgets *work units* instead, charged by the solvers 
 ``WorkMeter`` is active.  A unit is about 1 us of CPU on the calibration machine (x86_64, 2026-12;
 bench/bench_work_units.py measures every price below and fits the Python loop's): 0.5 per closed-form
 evaluation of the compiled reference solver (``Solution.nfev``), 0.15 per dense-output point of a
-compiled solution, 0.1 per step of the compiled forward Euler.  The reference solver's Python loop
+compiled solution, 0.1 per step of the compiled forward Euler (its Python loop: per step and play-step,
+``solvers.euler.work_units``).  The reference solver's Python loop
 (smooth or callable curves, the stop, signals without a compiled form) is charged per event, per
 smooth piece and its right-hand sides, per evaluation of e = r - w, plus the signal's own prices per
 evaluation, closed form and enclosure of r' (``Signal.work_prices``): ``python_loop_units``.  The
@@ -25,6 +26,10 @@ import math
 REFERENCE_EVAL = 0.5
 DENSE_POINT = 0.15
 EULER_STEP = 0.1
+#: the forward Euler's Python loop (operators the kernel does not cover: the stop, callable curves), per step
+#: and per step and play
+PY_EULER_STEP = 0.5
+PY_EULER_PLAY_STEP = 1.4
 #: the Python loop, besides the signal's prices: per event and element of a sum of plays (branches and
 #: states are built element by element); per smooth piece (a DOP853 integration set up) and per
 #: right-hand side it evaluates; per evaluation of e = r - w (the root searches); per dense point on a
@@ -54,11 +59,12 @@ PYTHON = "python-loop"
 DENSE = "dense-point"
 PYTHON_DENSE = "python-dense-point"
 EULER = "euler-step"
+PYTHON_EULER = "python-euler-step"
 DRAWS = "draw"
 CASES = "case"
 PROOF = "proof"
 OTHER = "other"
-KINDS = (REFERENCE, PYTHON, DENSE, PYTHON_DENSE, EULER, DRAWS, CASES, PROOF, OTHER)
+KINDS = (REFERENCE, PYTHON, DENSE, PYTHON_DENSE, EULER, PYTHON_EULER, DRAWS, CASES, PROOF, OTHER)
 
 
 def signal_prices(r) -> tuple[float, float, float]:

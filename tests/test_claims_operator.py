@@ -189,13 +189,6 @@ def test_element_moduli_zero_step_and_zero_M():
     assert LM.element_moduli([op], 0.3, 1.0).tolist() == [pytest.approx(0.3)]
 
 
-def test_fast_tanh_agrees_with_tanh():
-    f, g = LS.FastTanhCurve(-1.0, 2.0, 0.3, 0.7), TanhCurve(-1.0, 2.0, 0.3, 0.7)
-    xs = np.linspace(-5, 5, 101)
-    assert np.allclose([f(float(x)) for x in xs], g(xs), rtol=0, atol=1e-15)
-    assert f.to_dict() == g.to_dict()
-
-
 # ---------------------------------------------------------------------------
 # the claims on hand-made cases
 # ---------------------------------------------------------------------------

@@ -15,7 +15,8 @@ from hypothesis import strategies as st
 
 from kpverify import MSMAModel, ParameterError, Play
 from kpverify.curves import PiecewiseLinear
-from kpverify.curves.smooth import TanhCurve
+from kpverify.curves import CallableCurve
+from kpverify.curves.smooth import LogisticCurve, TanhCurve
 from kpverify.operators.generalized_play import GeneralizedPlay, SaturatedPlay
 from kpverify.operators.parallel import KPOperator, ParallelPlays, PrandtlIshlinskii
 from kpverify.operators.stop import Stop
@@ -71,11 +72,21 @@ def play(draw):
 
 
 @st.composite
+def sigmoid_play(draw):
+    """tanh or logistic curves of equal bounds and width, gamma_r centred right of gamma_l (so gamma_r <= gamma_l)."""
+    cls = draw(st.sampled_from([TanhCurve, LogisticCurve]))
+    lo = draw(finite)
+    hi = lo + draw(st.floats(0.1, 4.0))
+    c, a, width = draw(finite), draw(st.floats(0.0, 2.0)), draw(st.floats(0.05, 3.0))
+    return GeneralizedPlay(cls(lo, hi, c - a, width), cls(lo, hi, c + a, width))
+
+
+@st.composite
 def parallel(draw):
     kind = draw(st.sampled_from(["plays", "msma", "pi", "pi-sat", "kp"]))
     if kind == "plays":
         m = draw(st.integers(1, 5))
-        elems = [draw(play()) for _ in range(m)]
+        elems = [draw(st.one_of(play(), sigmoid_play())) for _ in range(m)]
         weights = draw(st.lists(st.floats(0.0, 2.0), min_size=m, max_size=m))
         return ParallelPlays(elems, weights, draw(st.floats(0.0, 1.0)), draw(finite))
     if kind == "msma":
@@ -128,6 +139,12 @@ def test_compiled_play_equals_the_python_loop(p):
 
 
 @SETTINGS
+@given(problem(sigmoid_play()))
+def test_compiled_sigmoid_play_equals_the_python_loop(p):
+    both(*p)
+
+
+@SETTINGS
 @given(problem(parallel()))
 def test_compiled_parallel_plays_equal_the_python_loop(p):
     both(*p)
@@ -168,15 +185,23 @@ def test_compiled_euler_converges_to_the_reference_solver():
 
 
 # --- what the kernel does not cover --------------------------------------------
+class ShiftedTanh(TanhCurve):
+    """A subclass of a sigmoid: its formula may differ, so the kernel does not take it."""
+
+
+def _callable_play(a):
+    return GeneralizedPlay(CallableCurve(lambda x: x + a, lipschitz=1.0), CallableCurve(lambda x: x - a, lipschitz=1.0))
+
+
 def fallback_ops():
-    return [Stop(0.5), GeneralizedPlay(TanhCurve(-1.0, 1.0, -0.5), TanhCurve(-1.0, 1.0, 0.5)),
-            ParallelPlays([Play(0.2), GeneralizedPlay(TanhCurve(-1.0, 1.0, -0.5), TanhCurve(-1.0, 1.0, 0.5))],
-                          [1.0, 0.5])]
+    return [Stop(0.5), _callable_play(0.5), ParallelPlays([Play(0.2), _callable_play(0.3)], [1.0, 0.5]),
+            GeneralizedPlay(ShiftedTanh(-1.0, 1.0, -0.5), ShiftedTanh(-1.0, 1.0, 0.5))]
 
 
-@pytest.mark.parametrize("op", fallback_ops(), ids=["stop", "smooth-play", "parallel-with-a-smooth-play"])
+@pytest.mark.parametrize("op", fallback_ops(), ids=["stop", "callable-play", "parallel-with-a-callable-play",
+                                                    "sigmoid-subclass"])
 def test_uncovered_operators_run_the_python_loop(op):
-    assert kernel_plan(op) is None
+    assert kernel_plan(op) is None and not euler.covered(op)
     r = Sine(0.2, 1.0, 3.0)
     ref = solve(op, r, K=5.0, u0=0.0, t_end=1.0)
     sol = solve(op, r, K=5.0, u0=0.0, t_end=1.0, method="euler", dt=1e-4)

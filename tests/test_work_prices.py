@@ -113,3 +113,25 @@ def test_a_proof_is_charged_per_bracket_of_its_event_search(capsys):
     capsys.readouterr()
     assert calls and sum(calls) > 0
     assert meter.by_kind == {work.PROOF: work.PROOF_BRACKET * sum(calls)}
+
+
+@pytest.mark.parametrize("method", ["euler", "euler-halving"])
+def test_euler_steps_are_charged_compiled_or_per_play_step_in_python(method):
+    """The compiled kernel covers piecewise-linear and sigmoid curves at EULER_STEP a step; the Python loop (a stop,
+    callable curves) is charged per step and play-step: it is ~10-40x slower a step."""
+    from kpverify.curves import CallableCurve
+    from kpverify.operators import ParallelPlays
+    from kpverify.operators.stop import Stop
+
+    slow = GeneralizedPlay(CallableCurve(lambda x: x + 0.3, lipschitz=1.0), CallableCurve(lambda x: x - 0.3, lipschitz=1.0))
+    cases = [(TANH, work.EULER, work.EULER_STEP), (MSMAModel(), work.EULER, work.EULER_STEP),
+             (Stop(0.5), work.PYTHON_EULER, work.PY_EULER_STEP + work.PY_EULER_PLAY_STEP),
+             (ParallelPlays([Play(0.2), slow], [1.0, 0.5]), work.PYTHON_EULER,
+              work.PY_EULER_STEP + 2 * work.PY_EULER_PLAY_STEP)]
+    for op, kind, per_step in cases:
+        with WorkMeter() as meter:
+            sol = solve(op, SINE, K=5.0, u0=0.0, t_end=0.5, method=method, **({"dt": 1e-3} if method == "euler" else {}))
+        assert sol.nfev > 100
+        euler_kinds = {k: v for k, v in meter.by_kind.items() if k in (work.EULER, work.PYTHON_EULER)}
+        assert euler_kinds == {kind: pytest.approx(per_step * sol.nfev)}, type(op).__name__
+        assert set(meter.by_kind) <= {kind, work.DENSE}  # euler-halving compares the two runs on a grid

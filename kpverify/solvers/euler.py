@@ -85,37 +85,74 @@ def _stepper(op):
     return op.advance, (lambda s, u: op.output(s, u)), (lambda s: s)
 
 
+def _plays(op):
+    """(the plays of ``op``, scalar memory) for a GeneralizedPlay or a ParallelPlays of them, else (None, False)."""
+    from ..operators.generalized_play import GeneralizedPlay
+
+    if isinstance(op, GeneralizedPlay):
+        return [op], True
+    plays = getattr(op, "elements", None)
+    if plays is None or not all(isinstance(e, GeneralizedPlay) for e in plays):
+        return None, False
+    return list(plays), False
+
+
+def covered(op) -> bool:
+    """Whether the compiled kernel covers ``op`` (``kernel_plan`` is not None), without building the plan."""
+    from ..curves.smooth import LogisticCurve, TanhCurve
+
+    plays, _ = _plays(op)
+    return plays is not None and all(isinstance(c, PiecewiseLinear) or type(c) in (TanhCurve, LogisticCurve)
+                                     for e in plays for c in (e.left, e.right))
+
+
+def work_units(op, steps: int) -> tuple[float, str]:
+    """(units, kind) of ``steps`` Euler steps of ``op`` (kpverify.work): compiled, or per play-step in Python."""
+    from .. import work
+
+    if covered(op):
+        return work.EULER_STEP * steps, work.EULER
+    plays = len(getattr(op, "elements", None) or [op])
+    return steps * (work.PY_EULER_STEP + work.PY_EULER_PLAY_STEP * plays), work.PYTHON_EULER
+
+
 def kernel_plan(op):
     """The compiled kernel's arrays for ``op``, or None when the kernel does not cover it.
 
     Covered: a GeneralizedPlay, or a ParallelPlays (PrandtlIshlinskii, MSMAModel, KPOperator, ...) of
-    them, whose boundary curves are all ``PiecewiseLinear`` (layout in ``euler_kernel``).
+    them, whose boundary curves are all ``PiecewiseLinear``, ``TanhCurve`` or ``LogisticCurve`` (layout in
+    ``euler_kernel``; a subclass of a sigmoid may change its formula, so only the classes themselves).
     """
-    from ..operators.generalized_play import GeneralizedPlay
+    from ..curves.smooth import LogisticCurve, TanhCurve
 
-    if isinstance(op, GeneralizedPlay):
-        plays, scalar = [op], True
+    if not covered(op):
+        return None
+    from .euler_kernel import LOGISTIC, PL, TANH  # (imports numba: only for a plan)
+
+    plays, scalar = _plays(op)
+    if scalar:
         weights, c0, k = np.ones(1), 0.0, 0.0
     else:
-        plays = getattr(op, "elements", None)
-        if plays is None or not all(isinstance(e, GeneralizedPlay) for e in plays):
-            return None
-        scalar = False
         weights = np.ascontiguousarray(op.weights, dtype=float)
         c0, k = float(op.offset), float(op.linear_slope)
     curves = [c for e in plays for c in (e.left, e.right)]
-    if not all(isinstance(c, PiecewiseLinear) for c in curves):
-        return None
-    sizes = np.array([c.x.size for c in curves], dtype=np.int64)
+
+    sigmoids = {TanhCurve: TANH, LogisticCurve: LOGISTIC}
+    linear = [isinstance(c, PiecewiseLinear) for c in curves]
+    kinds = np.array([PL if lin else sigmoids[type(c)] for c, lin in zip(curves, linear)], dtype=np.int64)
+    par = np.array([(0.0, 0.0, 0.0, 1.0) if lin else (c.lower, c.upper, c.center, c.scale)
+                    for c, lin in zip(curves, linear)], dtype=float).reshape(len(curves), 4)
+    sizes = np.array([c.x.size if lin else 0 for c, lin in zip(curves, linear)], dtype=np.int64)
     hi = np.cumsum(sizes)
     lo = hi - sizes
-    xs = np.concatenate([c.x for c in curves]).astype(float)
-    ys = np.concatenate([c.y for c in curves]).astype(float)
-    sl = np.concatenate([np.append(c.slopes, 0.0) for c in curves]).astype(float)
-    ls = np.array([float(c.left_slope) for c in curves])
-    rs = np.array([float(c.right_slope) for c in curves])
-    return {"scalar": scalar, "weights": weights, "c0": c0, "k": k, "xs": xs, "ys": ys, "sl": sl,
-            "lo": lo, "hi": hi, "ls": ls, "rs": rs, "plays": len(plays)}
+    pls = [c for c, lin in zip(curves, linear) if lin]
+    xs = np.concatenate([c.x for c in pls] + [np.zeros(0)]).astype(float)
+    ys = np.concatenate([c.y for c in pls] + [np.zeros(0)]).astype(float)
+    sl = np.concatenate([np.append(c.slopes, 0.0) for c in pls] + [np.zeros(0)]).astype(float)
+    ls = np.array([float(c.left_slope) if lin else 0.0 for c, lin in zip(curves, linear)])
+    rs = np.array([float(c.right_slope) if lin else 0.0 for c, lin in zip(curves, linear)])
+    return {"scalar": scalar, "weights": weights, "c0": c0, "k": k, "kinds": kinds, "par": par, "xs": xs,
+            "ys": ys, "sl": sl, "lo": lo, "hi": hi, "ls": ls, "rs": rs, "plays": len(plays)}
 
 
 def step_limit(op, compiled: bool | None = None) -> tuple[int, str]:
@@ -125,7 +162,7 @@ def step_limit(op, compiled: bool | None = None) -> tuple[int, str]:
     """
     plays = len(getattr(op, "elements", None) or [op])
     if compiled is None:
-        compiled = kernel_plan(op) is not None
+        compiled = covered(op)
     steps, play_steps = (MAX_STEPS, MAX_PLAY_STEPS) if compiled else (MAX_PYTHON_STEPS, MAX_PYTHON_PLAY_STEPS)
     if plays * steps <= play_steps:
         return steps, ""
@@ -187,7 +224,8 @@ def _run_compiled(plan, r, K, u, state, t_end, dt, n, every):
         tt = (step + np.arange(m)) * dt
         rr = np.ascontiguousarray(r(tt), dtype=float)
         u, w, stored = run_chunk(rr, step, n, float(dt), float(t_end), float(K), float(u), float(w), st,
-                                 plan["scalar"], plan["weights"], plan["c0"], plan["k"], plan["xs"], plan["ys"],
+                                 plan["scalar"], plan["weights"], plan["c0"], plan["k"], plan["kinds"], plan["par"],
+                                 plan["xs"], plan["ys"],
                                  plan["sl"], plan["lo"], plan["hi"], plan["ls"], plan["rs"], every, ts, us, ws, stored)
         step += m
     fin = float(st[0]) if plan["scalar"] else st

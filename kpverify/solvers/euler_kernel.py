@@ -7,15 +7,22 @@ same left-to-right sum of the weighted outputs), so both give bitwise the same n
 (tests/test_solvers_euler_compiled.py).
 
 A plan is a GeneralizedPlay or a ParallelPlays of them whose boundary curves are all
-``PiecewiseLinear``: curve j (element i's gamma_l is 2 i, its gamma_r 2 i + 1) has knots
-``xs[lo[j]:hi[j]]``, values ``ys[...]``, piece slopes ``sl[...]`` (the last entry of each curve
-unused) and end slopes ``ls[j]``, ``rs[j]`` (0 for constant extrapolation, as the class defines).
+``PiecewiseLinear``, ``TanhCurve`` or ``LogisticCurve``: curve j (element i's gamma_l is 2 i, its
+gamma_r 2 i + 1) is of kind ``kinds[j]`` (``PL``, ``TANH``, ``LOGISTIC``).  A piecewise-linear curve has
+knots ``xs[lo[j]:hi[j]]``, values ``ys[...]``, piece slopes ``sl[...]`` (the last entry of each curve
+unused) and end slopes ``ls[j]``, ``rs[j]`` (0 for constant extrapolation, as the class defines); a
+sigmoid has ``par[j] = (lower, upper, center, width)`` and the scalar formula of ``curves.smooth``.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from ..jitcache import njit
+
+#: curve kinds of a plan
+PL, TANH, LOGISTIC = 0, 1, 2
 
 
 @njit(cache=True)
@@ -40,8 +47,21 @@ def _curve(x, xs, ys, sl, a, b, ls, rs):
 
 
 @njit(cache=True)
+def _sigmoid(x, kind, lower, upper, center, scale):
+    """A sigmoid curve at x (``Sigmoid.__call__``'s scalar path, operation for operation)."""
+    z = (x - center) / scale
+    if kind == TANH:
+        s = 0.5 * (1.0 + math.tanh(z))
+    elif z >= 0:
+        s = 1.0 / (1.0 + math.exp(-z))
+    else:
+        s = math.exp(z) / (1.0 + math.exp(z))
+    return lower + (upper - lower) * s
+
+
+@njit(cache=True)
 def run_chunk(rr, step0, n, dt, t_end, K, u, w, state, scalar, weights, c0, k,
-              xs, ys, sl, lo, hi, ls, rs, every, ts, us, ws, stored):
+              kinds, par, xs, ys, sl, lo, hi, ls, rs, every, ts, us, ws, stored):
     """Steps step0 .. step0 + len(rr) - 1 of the Euler loop (rr[i] = r(t_{step0+i})); returns (u, w, stored).
 
     ``state`` (the element outputs) is updated in place; every ``every``-th point and the last
@@ -53,8 +73,15 @@ def run_chunk(rr, step0, n, dt, t_end, K, u, w, state, scalar, weights, c0, k,
         h = dt if s + 1 < n else t_end - s * dt
         u_new = u + h * K * (rr[i] - w)
         for j in range(m):
-            low = _curve(u_new, xs, ys, sl, lo[2 * j + 1], hi[2 * j + 1], ls[2 * j + 1], rs[2 * j + 1])
-            high = _curve(u_new, xs, ys, sl, lo[2 * j], hi[2 * j], ls[2 * j], rs[2 * j])
+            a, b = 2 * j + 1, 2 * j  # gamma_r, gamma_l
+            if kinds[a] == PL:
+                low = _curve(u_new, xs, ys, sl, lo[a], hi[a], ls[a], rs[a])
+            else:
+                low = _sigmoid(u_new, kinds[a], par[a, 0], par[a, 1], par[a, 2], par[a, 3])
+            if kinds[b] == PL:
+                high = _curve(u_new, xs, ys, sl, lo[b], hi[b], ls[b], rs[b])
+            else:
+                high = _sigmoid(u_new, kinds[b], par[b, 0], par[b, 1], par[b, 2], par[b, 3])
             v = state[j]
             state[j] = low if v < low else (high if v > high else v)
         u = u_new
@@ -79,5 +106,5 @@ def warm_up() -> None:
     idx0, idx1 = np.array([0, 1], dtype=np.int64), np.array([1, 2], dtype=np.int64)
     buf = np.empty(2)
     run_chunk(np.zeros(2), 0, 2, 0.5, 1.0, 1.0, 0.0, 0.0, np.zeros(1), True, one, 0.0, 0.0,
-              np.zeros(2), np.zeros(2), np.zeros(2), idx0, idx1, np.zeros(2), np.zeros(2), 1, buf, buf.copy(),
-              buf.copy(), 0)
+              np.zeros(2, dtype=np.int64), np.ones((2, 4)), np.zeros(2), np.zeros(2), np.zeros(2), idx0, idx1,
+              np.zeros(2), np.zeros(2), 1, buf, buf.copy(), buf.copy(), 0)

@@ -12,8 +12,9 @@ import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import finite_float
-from ..work import EULER, EULER_STEP, charge
+from ..work import charge
 from .euler import solve_euler
+from .euler import work_units as euler_work_units
 from .halving import MAX_STEPS, euler_halving
 from .reference import ReferenceSolver
 from .solution import Solution
@@ -55,7 +56,7 @@ class Euler(_Method):
     def run(self, op, r, K, u0, w0, t_end, dt=1e-6, allow_unstable=False):
         dt = finite_float("dt", dt, positive=True)
         sol = solve_euler(op, r, K, u0, w0, t_end, dt, allow_unstable=bool(allow_unstable))
-        charge(EULER_STEP * sol.nfev, EULER)
+        charge(*euler_work_units(op, sol.nfev))
         return sol
 
 
@@ -71,7 +72,7 @@ class EulerHalving(_Method):
         if keep not in ("fine", "coarse"):
             raise ParameterError("keep", "'fine' or 'coarse'", keep)
         sol = euler_halving(op, r, K, u0, w0, t_end, max_steps=int(max_steps), dt=dt, keep=keep)
-        charge(EULER_STEP * sol.nfev, EULER)
+        charge(*euler_work_units(op, sol.nfev))
         return sol
 
 

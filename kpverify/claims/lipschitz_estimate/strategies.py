@@ -99,18 +99,6 @@ def steep_plays(draw):
     return GeneralizedPlay(_shifted(f, -a, g), _shifted(f, a, 0.0))
 
 
-class FastTanhCurve(TanhCurve):
-    """``TanhCurve`` with a math.tanh fast path for scalars (the Euler stepper calls curves one float at a time).
-
-    Same formula, same ``to_dict`` (it is rebuilt as a plain ``TanhCurve``); values agree to an ulp.
-    """
-
-    def __call__(self, x):
-        if isinstance(x, float):
-            return self.lower + (self.upper - self.lower) * (0.5 * (1.0 + math.tanh((x - self.center) / self.scale)))
-        return super().__call__(x)
-
-
 class TanhPlay(GeneralizedPlay):
     """The generalized play of ``strategies.smooth_plays``: tanh curves of equal bounds and width.
 
@@ -122,8 +110,8 @@ class TanhPlay(GeneralizedPlay):
     def __init__(self, lower: float, upper: float, center: float, a: float, width: float):
         if not a >= 0:
             raise ParameterError("a", "a value >= 0 (gamma_r <= gamma_l)", a)
-        self.left = FastTanhCurve(lower, upper, center - a, width)
-        self.right = FastTanhCurve(lower, upper, center + a, width)
+        self.left = TanhCurve(lower, upper, center - a, width)
+        self.right = TanhCurve(lower, upper, center + a, width)
         self.strict = False
 
 
