@@ -235,6 +235,8 @@ def run_claim(claim, *, max_examples: int = 100, seed: int = 0, work_budget: flo
             target(1.0 if ev.within_error and ratio > 1.0 else max(min(ratio, 1e9), -1e9), label="margin ratio")
         elif ratio > 0:
             stats["max_ratio"] = math.inf
+        if ev.approach is not None and math.isfinite(ev.approach):
+            target(float(ev.approach), label="approach")  # the claim's own measure of nearness to a violation
         if ev.within_error:
             stats["within"] += 1
         if significant(ev):

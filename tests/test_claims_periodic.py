@@ -234,3 +234,49 @@ def test_every_claim_states_its_hypotheses_as_checks():
     for claim in PERIODIC_CLAIMS:
         assert claim.checks, claim.key
         assert claim.statement and claim.hypotheses and claim.reading and claim.quantity, claim.key
+
+
+# --- the search's second target: nearness to a state that loses its attraction -------------------------
+def kp_subharmonic_scenario(K: float) -> Scenario:
+    """A single KP hysteron under a 4-knot periodic wave (T = 1.2656): T-periodic responses for K >= 13, attracting
+    ever more weakly as K falls toward 13; 3T-periodic at K = 12, 2T-periodic at K = 10."""
+    from kpverify.operators import KPOperator
+
+    a = 0.23945110912256135
+    r = PiecewiseLinearSignal([0.0, 0.826496628608056, 1.0657081228956542, 1.0983079969470901, 1.2656124909534576],
+                              [-0.8558032446577649, -0.4782245935379241, a, -0.8992802666969272, -0.8558032446577649],
+                              period=1.2656124909534576)
+    op = KPOperator(0.0, 3.0, 2, a)
+    return Scenario.make(op, r, K=K, u0=0.0, w0=np.array([-1.0 / 3.0]), t_end=horizons.iteration_horizon(r.period))
+
+
+def test_iteration_contraction_is_the_mean_residual_ratio():
+    it = D.Iteration(states=[], errors=[], residuals=[1.0, 0.1, 0.01, 1e-3], kind="periodic", index=3)
+    assert it.contraction == pytest.approx(0.1)
+    assert D.Iteration(states=[], errors=[], residuals=[1.0, 0.5, 0.25, 0.1], kind="periodic", index=1).contraction \
+        == pytest.approx(0.5)
+    assert math.isnan(D.Iteration(states=[], errors=[], residuals=[0.3]).contraction)
+
+
+def test_asymptotic_periodicity_gives_the_search_a_measure_of_weakening_attraction():
+    claim = CLAIMS["periodic-all-solutions.numerical-section"]
+    approach = {}
+    for K in (40.0, 16.0, 14.0, 13.0):
+        ev = claim.evaluate(kp_subharmonic_scenario(K))
+        assert ev.decided and not ev.violated and ev.details["order"] == 1
+        approach[K] = ev.approach
+    assert approach[40.0] < approach[16.0] < approach[14.0] < approach[13.0] < 0.0
+    assert approach[13.0] > -1.5  # contraction ~0.1 a period next to the 2T-periodic response
+    for K, order in ((10.0, 2), (12.0, 3)):
+        ev = claim.evaluate(kp_subharmonic_scenario(K))
+        assert ev.violated and ev.details["order"] == order and ev.approach is None
+
+
+def test_the_engine_climbs_on_the_approach_target(monkeypatch):
+    from kpverify import engine
+
+    labels = []
+    real = engine.target
+    monkeypatch.setattr(engine, "target", lambda value, label="": (labels.append(label), real(value, label=label)))
+    engine.run_claim(CLAIMS["periodic-all-solutions.numerical-section"], max_examples=15, seed=3, prove=False)
+    assert "approach" in labels and "margin ratio" in labels

@@ -317,7 +317,7 @@ def test_poincare_derivative_matches_finite_differences(name):
 
     from kpverify.proofs.checker import read_counterexample
     from kpverify.proofs.obligations import Setting
-    from kpverify.proofs.periodic import jacobian
+    from kpverify.proofs.periodic import charts, jacobian
 
     record, _, case = read_counterexample(load(name))
     det = record["evaluation"]["details"]
@@ -326,16 +326,26 @@ def test_poincare_derivative_matches_finite_differences(name):
     try:
         st = Setting(case)
         T = st.period() * det["order"]
-        spec = lambda u, w: [("w", arb(w))]
-        run = lambda u, w: st.flow(arb(u), spec(u, w), T)
-        J = jacobian(run(u0, w0[0]), spec(u0, w0[0]), [0], arb(u0))
+        kinds = charts(st, u0, w0)  # the coordinates of the state's own chart: u and the free memories
+        free = [i for i, k in enumerate(kinds) if k == "w"]
+
+        def spec(z):
+            return [("w", arb(z[1 + free.index(i)])) if k == "w" else ("on", k) for i, k in enumerate(kinds)]
+
+        def coords(fl):
+            return [fl.u] + [fl.modes[i][1] for i in free]
+
+        z0 = [u0] + [w0[i] for i in free]
+        J = jacobian(st.flow(arb(u0), spec(z0), T), spec(z0), free, arb(u0))
         h = 1e-9
-        for col, (du, dw) in enumerate([(h, 0.0), (0.0, h)]):
-            hi, lo = run(u0 + du, w0[0] + dw), run(u0 - du, w0[0] - dw)
-            fd = [(hi.u - lo.u) / (2 * h), (hi.modes[0][1] - lo.modes[0][1]) / (2 * h)]
-            for row in range(2):
+        for col in range(len(z0)):
+            up = [x + (h if j == col else 0.0) for j, x in enumerate(z0)]
+            down = [x - (h if j == col else 0.0) for j, x in enumerate(z0)]
+            hi, lo = coords(st.flow(arb(up[0]), spec(up), T)), coords(st.flow(arb(down[0]), spec(down), T))
+            for row in range(len(z0)):
+                fd = (hi[row] - lo[row]) / (2 * h)
                 exact = float(J[row][col].mid())
-                assert abs(float(fd[row].mid()) - exact) <= 1e-5 * max(1.0, abs(exact)), (row, col, fd[row], exact)
+                assert abs(float(fd.mid()) - exact) <= 1e-5 * max(1.0, abs(exact)), (row, col, fd, exact)
     finally:
         ctx.prec = saved
 

@@ -27,6 +27,10 @@ class Evaluation:
     scale: float | None = None
     t_violation: float | None = None
     details: dict = field(default_factory=dict)
+    #: for a case that does not violate the claim: how near it comes to a case that would (larger is nearer), for
+    #: the search to climb on where the margin ratio is flat (``kpverify.engine``: a second Hypothesis target);
+    #: None when the claim has no such measure
+    approach: float | None = None
 
     CERTAINTY = 100.0
 

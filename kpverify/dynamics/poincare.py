@@ -60,6 +60,16 @@ class Iteration:
         return self.kind != "none"
 
     @property
+    def contraction(self) -> float:
+        """The iteration's mean contraction per period, (|x_k - x_(k-1)| / |x_1 - x_0|)^(1/(k-1)) up to the state
+        found (nan with fewer than two steps): an estimate of how strongly P attracts toward it, near 1 where
+        the T-periodic state is about to lose its attraction (docs/dynamics.md)."""
+        res = self.residuals if self.index is None else self.residuals[: self.index + 1]
+        if len(res) < 2 or not res[0] > 0:
+            return math.nan
+        return (max(res[-1], 0.0) / res[0]) ** (1.0 / (len(res) - 1))
+
+    @property
     def periods(self) -> int:
         """Periods iterated before the state found (all of them when none was found)."""
         return len(self.errors) if self.index is None else self.index

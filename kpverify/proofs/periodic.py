@@ -156,14 +156,8 @@ def _state(fl, free):
     return [fl.u] + [fl.modes[i][1] for i in free]
 
 
-def krawczyk(st, u0, w0, order, steps, label):
-    """(ball u, spec) around the stored state holding a unique exactly mT-periodic state, or None.
-
-    z = (u, free w); F(z) = P^m(z) - z.  Newton steps on point runs refine the stored z; then for the box
-    B = z +- rho: K(B) = z - C F(z) + (I - C (J(B) - I)) (B - z) inside B proves a unique zero in B
-    (Krawczyk), J(B) enclosing DP^m over B (``jacobian`` on the box run), C = (J(z) - I)^{-1} (any matrix)."""
-    T = st.period() * order
-    w = [None] * st.op.m if w0 is None else [float(x) for x in w0]
+def charts(st, u0, w) -> list[str]:
+    """Each element's chart at the stored state: "l" on gamma_l, "r" on gamma_r (within 1e-9), else "w" (free)."""
     kinds = []
     for i in range(st.op.m):
         if w[i] is None:
@@ -172,6 +166,18 @@ def krawczyk(st, u0, w0, order, steps, label):
         gl, gr = float(st.op.left[i](arb(u0)).mid()), float(st.op.right[i](arb(u0)).mid())
         kinds.append("l" if abs(w[i] - gl) <= 1e-9 * max(1.0, abs(gl)) else
                      "r" if abs(w[i] - gr) <= 1e-9 * max(1.0, abs(gr)) else "w")
+    return kinds
+
+
+def krawczyk(st, u0, w0, order, steps, label):
+    """(ball u, spec) around the stored state holding a unique exactly mT-periodic state, or None.
+
+    z = (u, free w); F(z) = P^m(z) - z.  Newton steps on point runs refine the stored z; then for the box
+    B = z +- rho: K(B) = z - C F(z) + (I - C (J(B) - I)) (B - z) inside B proves a unique zero in B
+    (Krawczyk), J(B) enclosing DP^m over B (``jacobian`` on the box run), C = (J(z) - I)^{-1} (any matrix)."""
+    T = st.period() * order
+    w = [None] * st.op.m if w0 is None else [float(x) for x in w0]
+    kinds = charts(st, u0, w)
     free = [i for i, k in enumerate(kinds) if k == "w"]
     n = 1 + len(free)
 

@@ -113,7 +113,10 @@ class AsymptoticallyPeriodic(PeriodicClaim):
         details = {"state": jsonable_state(v.x), "order": it.order, "reached_after_periods": it.index,
                    "residual_mT": v.residual, "first_return_distance": step}
         if it.order == 1:
-            return Evaluation(0.0, 0.0, error_estimate=v.tol, details=details)
+            # a state that attracts weakly is near one that does not: the search climbs on log10 of the contraction
+            q = it.contraction
+            approach = math.log10(max(q, 1e-16)) if math.isfinite(q) else None
+            return Evaluation(0.0, 0.0, error_estimate=v.tol, details=details, approach=approach)
         # the error of |P(x) - x|: both ends of the first period carry the run's error
         return measured(step, [v.run], case.K, details, error_estimate=2 * v.err + v.tol, state=True)
 
