@@ -1,7 +1,7 @@
 """Benchmark: one drawn case carrying several theorem instances, against one instance per case (issue #14).
 
-A case of the cheap claims costs 2.6-6.8 ms, mostly Hypothesis and the strategy's Python; a family of
-instances would share that draw.  Here a family keeps the drawn case's operator, input, gain and horizon
+A case of the cheap claims costs 3-8 ms, mostly Hypothesis and the strategy's Python (bench_case_cost.py);
+a family of instances would share that draw.  Here a family keeps the drawn case's operator, input, gain and horizon
 and derives initial data from it: the state on gamma_r, on gamma_l and midway at u0, and u0 moved both
 ways by 5, 25 and 100 % of (1 + |u0|) with the state carried by (rv) or put on either curve (for the
 operator claims: the two initial states on the curves or midway), keeping only the instances the claim's

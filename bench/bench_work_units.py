@@ -62,17 +62,19 @@ def measure_solver_prices() -> dict:
     per_step = _cpu_per_call(lambda: solve(op, r, K=10, u0=0.0, t_end=0.2, method="euler", dt=1e-6), 5) / steps
     # the Python loop, per unit it is charged (solvers.euler.work_units): a stop and three plays of a callable curve
     python_euler = []
-    for slow in python_euler_operators():
+    for name, slow in python_euler_operators().items():
         steps = solve(slow, r, K=10, u0=0.0, t_end=0.02, method="euler", dt=1e-6).nfev
         units = euler_work_units(slow, steps)[0]
-        python_euler.append(_cpu_per_call(lambda: solve(slow, r, K=10, u0=0.0, t_end=0.02, method="euler", dt=1e-6), 2)
-                            / units)
+        cpu = _cpu_per_call(lambda: solve(slow, r, K=10, u0=0.0, t_end=0.02, method="euler", dt=1e-6), 3)
+        python_euler.append(cpu / units)
+        print(f"the Python Euler loop, {name}: {cpu / steps:.2f} us a step, charged {units / steps:.2f} units "
+              f"({cpu / units:.2f} us per unit)", flush=True)
     return {work.REFERENCE: per_eval, work.DENSE: per_point, work.EULER: per_step,
             work.PYTHON_EULER: float(np.mean(python_euler))}
 
 
 def python_euler_operators():
-    """Operators the compiled Euler does not cover: a stop, and a sum of three plays of a callable curve."""
+    """Operators the compiled Euler does not cover, by name: a stop, one and three plays of callable curves."""
     from kpverify.curves import CallableCurve
     from kpverify.operators import ParallelPlays
     from kpverify.operators.generalized_play import GeneralizedPlay
@@ -82,7 +84,8 @@ def python_euler_operators():
         return GeneralizedPlay(CallableCurve(lambda x, a=a: x + a, lipschitz=1.0),
                                CallableCurve(lambda x, a=a: x - a, lipschitz=1.0))
 
-    return [Stop(0.5), ParallelPlays([play(0.1), play(0.3), play(0.6)], [0.3, 0.3, 0.4])]
+    return {"stop": Stop(0.5), "callable play": play(0.2),
+            "3 callable plays": ParallelPlays([play(0.1), play(0.3), play(0.6)], [0.3, 0.3, 0.4])}
 
 
 SIGNALS = ("constant", "step", "piecewise-linear", "sine", "sine train", "Fig. 4 burst", "callable")

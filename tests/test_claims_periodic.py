@@ -266,7 +266,8 @@ def test_asymptotic_periodicity_gives_the_search_a_measure_of_weakening_attracti
         assert ev.decided and not ev.violated and ev.details["order"] == 1
         approach[K] = ev.approach
     assert approach[40.0] < approach[16.0] < approach[14.0] < approach[13.0] < 0.0
-    assert approach[13.0] > -1.5  # contraction ~0.1 a period next to the 2T-periodic response
+    assert approach[40.0] < -12.0  # converged at once: the contraction is the rounding floor
+    assert -1.0 < approach[13.0] < -0.6  # contraction ~0.15 a period next to the 2T-periodic response
     for K, order in ((10.0, 2), (12.0, 3)):
         ev = claim.evaluate(kp_subharmonic_scenario(K))
         assert ev.violated and ev.details["order"] == order and ev.approach is None

@@ -97,13 +97,25 @@ def _plays(op):
     return list(plays), False
 
 
-def covered(op) -> bool:
-    """Whether the compiled kernel covers ``op`` (``kernel_plan`` is not None), without building the plan."""
+def _sigmoid_classes() -> tuple:
+    """The sigmoid curve classes the kernel evaluates (the classes themselves: a subclass may change the formula),
+    in the order of the kernel's kinds ``euler_kernel.TANH``, ``LOGISTIC``."""
     from ..curves.smooth import LogisticCurve, TanhCurve
 
+    return (TanhCurve, LogisticCurve)
+
+
+def covered(op) -> bool:
+    """Whether the compiled kernel covers ``op`` (``kernel_plan`` is not None), without building the plan."""
     plays, _ = _plays(op)
-    return plays is not None and all(isinstance(c, PiecewiseLinear) or type(c) in (TanhCurve, LogisticCurve)
+    sigmoids = _sigmoid_classes()
+    return plays is not None and all(isinstance(c, PiecewiseLinear) or type(c) in sigmoids
                                      for e in plays for c in (e.left, e.right))
+
+
+def _n_plays(op) -> int:
+    """The plays one step advances (1 for an operator that is not a parallel connection)."""
+    return len(getattr(op, "elements", None) or [op])
 
 
 def work_units(op, steps: int) -> tuple[float, str]:
@@ -112,8 +124,7 @@ def work_units(op, steps: int) -> tuple[float, str]:
 
     if covered(op):
         return work.EULER_STEP * steps, work.EULER
-    plays = len(getattr(op, "elements", None) or [op])
-    return steps * (work.PY_EULER_STEP + work.PY_EULER_PLAY_STEP * plays), work.PYTHON_EULER
+    return steps * (work.PY_EULER_STEP + work.PY_EULER_PLAY_STEP * _n_plays(op)), work.PYTHON_EULER
 
 
 def kernel_plan(op):
@@ -123,8 +134,6 @@ def kernel_plan(op):
     them, whose boundary curves are all ``PiecewiseLinear``, ``TanhCurve`` or ``LogisticCurve`` (layout in
     ``euler_kernel``; a subclass of a sigmoid may change its formula, so only the classes themselves).
     """
-    from ..curves.smooth import LogisticCurve, TanhCurve
-
     if not covered(op):
         return None
     from .euler_kernel import LOGISTIC, PL, TANH  # (imports numba: only for a plan)
@@ -137,7 +146,7 @@ def kernel_plan(op):
         c0, k = float(op.offset), float(op.linear_slope)
     curves = [c for e in plays for c in (e.left, e.right)]
 
-    sigmoids = {TanhCurve: TANH, LogisticCurve: LOGISTIC}
+    sigmoids = dict(zip(_sigmoid_classes(), (TANH, LOGISTIC)))
     linear = [isinstance(c, PiecewiseLinear) for c in curves]
     kinds = np.array([PL if lin else sigmoids[type(c)] for c, lin in zip(curves, linear)], dtype=np.int64)
     par = np.array([(0.0, 0.0, 0.0, 1.0) if lin else (c.lower, c.upper, c.center, c.scale)
@@ -160,7 +169,7 @@ def step_limit(op, compiled: bool | None = None) -> tuple[int, str]:
 
     ``compiled`` None: whether the kernel covers ``op``.
     """
-    plays = len(getattr(op, "elements", None) or [op])
+    plays = _n_plays(op)
     if compiled is None:
         compiled = covered(op)
     steps, play_steps = (MAX_STEPS, MAX_PLAY_STEPS) if compiled else (MAX_PYTHON_STEPS, MAX_PYTHON_PLAY_STEPS)
