@@ -30,17 +30,6 @@ REFUTABLE = ("convergent-input-proof-interval.as-stated", "periodic-all-solution
 SHIFTS = (0.05, 0.25, 1.0)
 
 
-def state_bounds(op, u: float):
-    if op.scalar_memory and hasattr(op, "admissible_interval"):
-        lo, hi = op.admissible_interval(float(u))
-        return float(lo), float(hi)
-    elems = getattr(op, "elements", None)
-    if elems is None:
-        return None
-    pairs = [e.admissible_interval(float(u)) for e in elems]
-    return np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
-
-
 def on_curves(lo, hi) -> list:
     out = [lo, hi, 0.5 * (lo + hi)]
     if np.ndim(lo):
@@ -65,10 +54,10 @@ def family(claim, case) -> list:
     if isinstance(case, Scenario) and case.second is None and case.initial.w0 is not None:
         op, _ = case.build()
         u0, w0 = float(case.initial.u0), case.initial.w0
-        pairs = [(u0, s) for s in on_curves(*state_bounds(op, u0))]
+        pairs = [(u0, s) for s in on_curves(*op.state_bounds(u0))]
         for shift in SHIFTS:
             for u in (u0 - shift * (1 + abs(u0)), u0 + shift * (1 + abs(u0))):
-                lo, hi = state_bounds(op, u)
+                lo, hi = op.state_bounds(u)
                 carried = float(min(max(float(w0), lo), hi)) if np.ndim(lo) == 0 else np.clip(w0, lo, hi)
                 pairs += [(u, carried), (u, lo), (u, hi)]
         seen = {(u0, _key(w0))}
@@ -81,7 +70,7 @@ def family(claim, case) -> list:
                 out.append(inst)
     elif isinstance(case, OperatorCase) and case.w01 is not None:
         op = case.build()
-        firsts, seconds = on_curves(*state_bounds(op, case.u1[0])), on_curves(*state_bounds(op, case.u2[0]))
+        firsts, seconds = on_curves(*op.state_bounds(case.u1[0])), on_curves(*op.state_bounds(case.u2[0]))
         same = case.w01 is case.w02
         seen = {(_key(case.w01), _key(case.w02))}
         for a, b in ([(a, a) for a in firsts] if same else [(a, b) for a in firsts for b in seconds]):

@@ -249,13 +249,10 @@ def numerical_section_operators(draw):
 @st.composite
 def admissible_states(draw, op, u0: float):
     """w0 in [gamma_r(u0), gamma_l(u0)]: on gamma_r, on gamma_l, on both, or inside (per element)."""
-    if op.scalar_memory and hasattr(op, "admissible_interval"):
-        lo, hi = op.admissible_interval(u0)
+    lo, hi = op.state_bounds(u0)
+    if op.scalar_memory:
         return _pick(draw, lo, hi, "")
-    elems = getattr(op, "elements", None)
-    if elems is None:
-        return None
-    return np.asarray([_pick(draw, *e.admissible_interval(u0), "element-") for e in elems])
+    return np.asarray([_pick(draw, float(a), float(b), "element-") for a, b in zip(lo, hi)])
 
 
 def _pick(draw, lo: float, hi: float, prefix: str) -> float:
@@ -353,5 +350,5 @@ def vector_states(draw, op, u0: float):
     cover(f"state:vector-{kind}")
     if kind == "mixed":
         return draw(admissible_states(op, u0))
-    ends = [e.admissible_interval(u0) for e in op.elements]
-    return np.asarray([lo if kind == "all-right" else hi for lo, hi in ends], dtype=float)
+    lo, hi = op.state_bounds(u0)
+    return np.asarray(lo if kind == "all-right" else hi, dtype=float)

@@ -52,6 +52,19 @@ def test_level_sets_on_a_plateau_are_intervals():
     assert D.equilibrium_interval(op, 1.0) == (0.0, 1.0)
 
 
+def test_equilibrium_interval_at_an_unattained_infimum_of_gamma_l():
+    """R = inf gamma_l, never attained: every u has gamma_l(u) > R, so the rest set is {gamma_r(u) <= R}."""
+    op = GeneralizedPlay(TanhCurve(0.0, 3.0, -1.0, 1.0), PiecewiseLinear([0.0, 1.0], [0.0, 1.0]))
+    assert D.lowest_reaching(op.left, 0.0) == -math.inf
+    assert D.highest_below(op.right, 0.0) == 0.0
+    assert D.equilibrium_interval(op, 0.0) == (-math.inf, 0.0)
+    assert D.lowest_reaching(op.left, 3.0) == math.inf  # sup never attained: no u reaches it
+    assert D.equilibrium_interval(op, 3.0) is None
+    assert D.highest_below(op.right, 0.5) == 0.5 and D.highest_below(op.right, 1.0) == math.inf  # flat at 1 from u = 1
+    tp = GeneralizedPlay(TanhCurve(0, 3, -1, 1), TanhCurve(0, 3, 1, 1))
+    assert D.equilibrium_interval(tp, 0.0) is None  # gamma_r > 0 everywhere: no u rests at R = 0
+
+
 def test_missing_points_are_none():
     sp = SaturatedPlay(0.5, 0.0, 1.0)  # curves saturate at 1
     assert D.u1_u2(sp, 2.0) == (None, None)

@@ -339,3 +339,35 @@ def test_lipschitz_estimate_qw(op, u1, u2):
     m = max(op.left.modulus(h, M), op.right.modulus(h, M))
     assert np.max(np.abs(w1 - w2)) <= max(abs(w1[0] - w2[0]), m) + 1e-9
     assert np.max(np.abs(w1 - w2)) <= max(abs(w1[0] - w2[0]), op.lipschitz * h) + 1e-9
+
+
+@settings(max_examples=60, deadline=None)
+@given(any_operator, value, st.one_of(st.none(), value, st.lists(value, min_size=1, max_size=4)), value)
+def test_state_bounds_are_where_initial_state_and_advance_put_the_state(op, u0, requested, u1):
+    """``state_bounds(u)`` (the claims' admissibility checks read it) bounds every state the operator makes at u."""
+    if isinstance(requested, list) and op.scalar_memory:
+        requested = requested[0]
+    if isinstance(requested, list) and not op.scalar_memory:
+        requested = (requested * op.size)[:op.size]
+    if not op.scalar_memory and requested is not None and np.ndim(requested) == 0:
+        requested = [requested] * op.size
+    s0 = op.initial_state(u0, requested)
+    lo, hi = op.state_bounds(u0)
+    assert np.shape(lo) == np.shape(hi) == np.shape(s0)
+    assert np.all(lo <= s0) and np.all(s0 <= hi)
+    s1 = op.advance(s0, u0, u1)
+    lo1, hi1 = op.state_bounds(u1)
+    assert np.all(lo1 <= s1) and np.all(s1 <= hi1)
+    if op.scalar_memory and op.is_generalized_play:
+        assert op.state_bounds(u0) == op.admissible_interval(u0)
+    elif not op.scalar_memory:
+        ends = [e.admissible_interval(u0) for e in op.elements]
+        assert np.array_equal(lo, [a for a, _ in ends]) and np.array_equal(hi, [b for _, b in ends])
+
+
+def test_state_bounds_of_a_stop_and_of_the_msma_model():
+    assert Stop(0.5).state_bounds(3.0) == (-0.5, 0.5)
+    m = MSMAModel()
+    lo, hi = m.state_bounds(0.0)
+    assert lo.shape == hi.shape == (m.size,)
+    assert np.array_equal(m.initial_state(0.0, hi + 10.0), hi)

@@ -108,13 +108,14 @@ def state_violations(op, u0: float, w0, name: str = "(u0, w0)") -> list[str]:
     """
     if w0 is None:
         return []
+    bounds = op.state_bounds(u0)
     if op.scalar_memory:
-        pairs = [(op.admissible_interval(u0), float(w0))]
+        pairs = [(bounds, float(w0))]
     else:
         ws = np.asarray(w0, dtype=float).reshape(-1)
         if ws.size != len(op.elements):
             return [f"{name} admissible: one state per element ({len(op.elements)}), got {ws.size}"]
-        pairs = [(e.admissible_interval(u0), float(w)) for e, w in zip(op.elements, ws)]
+        pairs = [((float(lo), float(hi)), float(w)) for lo, hi, w in zip(*bounds, ws)]
     for (lo, hi), w in pairs:
         tol = 4.0 * EPS * max(1.0, abs(lo), abs(hi))
         if not lo - tol <= w <= hi + tol:

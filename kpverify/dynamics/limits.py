@@ -52,13 +52,26 @@ def equilibrium_interval(op, R: float):
     state -- the rest points of r = R.  None when R is outside one curve's range.
     """
     left, right = boundary_pair(op)
-    ll = level_set(left, R)
-    lr = level_set(right, R)
-    lo = ll[0] if ll is not None else (-math.inf if R < left.range.inf else None)
-    hi = lr[1] if lr is not None else (math.inf if R > right.range.sup else None)
-    if lo is None or hi is None:
+    lo, hi = lowest_reaching(left, R), highest_below(right, R)
+    if lo == math.inf or hi == -math.inf:
         return None
     return lo, hi
+
+
+def lowest_reaching(left, R: float):
+    """inf{u : gamma_l(u) >= R}: -inf when every u reaches R (R at or below an unattained inf), +inf when none does."""
+    ls = level_set(left, R)
+    if ls is not None:
+        return ls[0]
+    return -math.inf if R <= left.range.inf else math.inf
+
+
+def highest_below(right, R: float):
+    """sup{u : gamma_r(u) <= R}: +inf when every u is below (R at or above an unattained sup), -inf when none is."""
+    ls = level_set(right, R)
+    if ls is not None:
+        return ls[1]
+    return math.inf if R >= right.range.sup else -math.inf
 
 
 @dataclass

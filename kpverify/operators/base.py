@@ -64,6 +64,14 @@ class HysteresisOperator(ABC):
         """The admissible state at input u0 given a requested initial state (rv at t = 0)."""
 
     @abstractmethod
+    def state_bounds(self, u: float):
+        """(lo, hi): every admissible state at input u lies in [lo, hi], in the state's shape.
+
+        Scalars for scalar memory, arrays over the elements for vector memory (gamma_r,i(u), gamma_l,i(u)
+        element-wise).  ``initial_state`` projects a requested state onto these bounds (rv at t = 0).
+        """
+
+    @abstractmethod
     def output(self, state, u: float) -> float:
         """H's value for an admissible state at input u."""
 

@@ -54,6 +54,10 @@ class GeneralizedPlay(HysteresisOperator):
         """[gamma_r(u), gamma_l(u)]: the outputs a state may have at input u."""
         return float(self.right(u)), float(self.left(u))
 
+    def state_bounds(self, u: float) -> tuple[float, float]:
+        """[gamma_r(u), gamma_l(u)]: the state is the output w."""
+        return self.admissible_interval(u)
+
     def initial_state(self, u0: float, state0=None) -> float:
         u0 = finite_float("u0", u0)
         lo, hi = self.admissible_interval(u0)

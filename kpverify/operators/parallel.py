@@ -100,12 +100,13 @@ class ParallelPlays(HysteresisOperator):
 
     def admissible_interval(self, u: float) -> tuple[float, float]:
         """[Gamma_r(u), Gamma_l(u)]: every output the operator can have at input u."""
-        lo, hi = self._bounds_at(float(u))
+        lo, hi = self.state_bounds(float(u))
         base = self.offset + self.linear_slope * float(u)
         return base + float(self.weights @ lo), base + float(self.weights @ hi)
 
     # --- state --------------------------------------------------------------
-    def _bounds_at(self, u: float) -> tuple[np.ndarray, np.ndarray]:
+    def state_bounds(self, u: float) -> tuple[np.ndarray, np.ndarray]:
+        """(gamma_r,i(u), gamma_l,i(u)) over the elements, as two arrays."""
         lo = np.array([e.right(u) for e in self.elements], dtype=float)
         hi = np.array([e.left(u) for e in self.elements], dtype=float)
         return lo, hi
@@ -125,7 +126,7 @@ class ParallelPlays(HysteresisOperator):
         if state0 is None:
             return np.array([e.initial_state(u0, None) for e in self.elements], dtype=float)
         w0 = check_vector_state("state0", state0, self.size)
-        lo, hi = self._bounds_at(u0)
+        lo, hi = self.state_bounds(u0)
         for i, e in enumerate(self.elements):
             if (self.strict or e.strict) and not (lo[i] <= w0[i] <= hi[i]):
                 raise ParameterError(
@@ -137,7 +138,7 @@ class ParallelPlays(HysteresisOperator):
         return self.offset + self.linear_slope * float(u) + float(self.weights @ np.asarray(state, dtype=float))
 
     def advance(self, state, u_from: float, u_to: float) -> np.ndarray:
-        lo, hi = self._bounds_at(float(u_to))
+        lo, hi = self.state_bounds(float(u_to))
         return clamp(np.asarray(state, dtype=float), lo, hi)
 
     def branch(self, state, u: float, direction: int) -> Curve:

@@ -52,6 +52,10 @@ class Stop(HysteresisOperator):
             raise ParameterError("s0", f"a value in [-a, a] = [{-self.a}, {self.a}]", s0)
         return float(clamp(s0, -self.a, self.a))
 
+    def state_bounds(self, u: float) -> tuple[float, float]:
+        """[-a, a] at every input."""
+        return -self.a, self.a
+
     def output(self, state, u: float) -> float:
         return float(state)
 

@@ -50,8 +50,8 @@ def predicted_limit(op, R: float, u0: float, w0) -> float | None:
 def state_on(op, u0: float, w0, side: str) -> bool:
     """Is every element of a vector state on its gamma_r,i (side 'right') or gamma_l,i ('left')?"""
     state = np.asarray(op.initial_state(u0, w0), dtype=float)
-    ends = np.asarray([e.admissible_interval(u0) for e in op.elements], dtype=float)
-    return bool(np.all(state == ends[:, 0 if side == "right" else 1]))
+    lo, hi = op.state_bounds(u0)
+    return bool(np.all(state == (lo if side == "right" else hi)))
 
 
 def numerical_prediction(op, R: float, u0: float, w0):

@@ -15,8 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...curves import level_set
-from ...dynamics import boundary_pair, equilibrium_interval, solve_case
+from ...dynamics import boundary_pair, equilibrium_interval, highest_below, lowest_reaching, solve_case
 from ...signals import SineTrain
 from ..base import Undecided
 from .strategies import flat_at
@@ -58,26 +57,6 @@ class TrainOmega:
         return max(self.equilibrium[0] - self.late[0], self.late[1] - self.equilibrium[1], 0.0)
 
 
-def _u_L(left, rho: float) -> float:
-    """u_L(rho) = inf{u : gamma_l(u) >= rho} (-inf below the curve's range)."""
-    ls = level_set(left, rho)
-    if ls is not None:
-        return float(ls[0])
-    if rho <= left.range.inf:
-        return -math.inf
-    return math.inf  # above the range: no admissible state has H >= rho
-
-
-def _u_R(right, rho: float) -> float:
-    """u_R(rho) = sup{u : gamma_r(u) <= rho} (+inf above the curve's range)."""
-    ls = level_set(right, rho)
-    if ls is not None:
-        return float(ls[1])
-    if rho >= right.range.sup:
-        return math.inf
-    return -math.inf
-
-
 def is_train(r) -> bool:
     return isinstance(r, SineTrain)
 
@@ -116,7 +95,7 @@ def train_omega(case, method="reference") -> TrainOmega:
     if E is None:
         raise Undecided("R_inf outside the range of a boundary curve")
     left, right = boundary_pair(op)
-    enclosure = (_u_L(left, R - eps), _u_R(right, R + eps))
+    enclosure = (float(lowest_reaching(left, R - eps)), float(highest_below(right, R + eps)))
     if not (math.isfinite(enclosure[0]) and math.isfinite(enclosure[1])):
         raise Undecided("the band's enclosure of u is unbounded")
     late = _range(sol, T0, T)

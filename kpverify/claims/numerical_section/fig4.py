@@ -22,7 +22,8 @@ def _admissible(op, u0: float, w0) -> bool:
     w = np.atleast_1d(np.asarray(w0, dtype=float))
     if w.size != len(op.elements):
         return False
-    return all(lo <= float(v) <= hi for v, (lo, hi) in zip(w, (e.admissible_interval(u0) for e in op.elements)))
+    lo, hi = op.state_bounds(u0)
+    return bool(np.all((lo <= w) & (w <= hi)))
 
 
 def _undecided(result: dict) -> Undecided:

@@ -125,13 +125,13 @@ def reach(case) -> list[str]:
 def _admissible(op, u: float, w) -> bool:
     if w is None:
         return True
+    lo, hi = op.state_bounds(u)
     if op.scalar_memory:
-        lo, hi = op.admissible_interval(u)
         return _within(float(w), lo, hi)
     w = np.asarray(w, float)
     if w.shape != (len(op.elements),):
         return False
-    return all(_within(float(wi), *e.admissible_interval(u)) for e, wi in zip(op.elements, w))
+    return all(_within(float(wi), float(a), float(b)) for wi, a, b in zip(w, lo, hi))
 
 
 def admissible(case) -> list[str]:

@@ -301,11 +301,9 @@ def perturbed_state(draw, op, x_p, u_range=U0_RANGE):
     delta = float(10.0 ** draw(S.floats_in(*DELTA_EXP)))
     u = u_p + delta * draw(S.sampled((-1.0, 0.0, 1.0)))
     dw = delta * draw(S.sampled((-1.0, 0.0, 1.0)))
+    lo, hi = op.state_bounds(u)
     if op.scalar_memory:
-        lo, hi = op.admissible_interval(u)
         return u, float(min(max(w_p + dw, lo), hi))
-    lo = np.array([e.right(u) for e in op.elements])
-    hi = np.array([e.left(u) for e in op.elements])
     return u, np.minimum(np.maximum(np.asarray(w_p, float) + dw, lo), hi)
 
 
@@ -358,15 +356,15 @@ def ordered_states(draw, op, u_range=U0_RANGE):
     ua, ub = draw(S.floats_in(*u_range)), draw(S.floats_in(*u_range))
     u1, u2 = max(ua, ub), min(ua, ub)
     s2 = draw(S.admissible_states(op, u2))
+    bounds = op.state_bounds(u1)
     if op.scalar_memory:
-        lo, hi = op.admissible_interval(u1)
+        lo, hi = bounds
         lo = max(lo, s2)
         s1 = lo + (hi - lo) * draw(S.floats_in(0.0, 1.0))
         return (u1, float(s1)), (u2, float(s2))
     s1 = []
-    for e, w2 in zip(op.elements, np.asarray(s2)):
-        lo, hi = e.admissible_interval(u1)
-        lo = max(lo, float(w2))
+    for a, hi, w2 in zip(*bounds, np.asarray(s2)):
+        lo, hi = max(float(a), float(w2)), float(hi)
         s1.append(lo + (hi - lo) * draw(S.floats_in(0.0, 1.0)))
     return (u1, np.asarray(s1)), (u2, np.asarray(s2))
 
