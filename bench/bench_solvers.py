@@ -5,7 +5,8 @@ In one run: (1) the Fig. 5 sweep with ``method="reference"`` (r = 1.1 + sin(2 pi
 and the largest error estimate (``--tight``: against a tighter run); (2) the paper's Euler at dt = 1e-6
 s, a fixed number of steps timed and extrapolated to the sweep; (3) Euler's error at that step against
 the reference (0.5 s at 10 Hz); (4) the compiled Euler (issue #14) against the pure-Python loop it
-replaced (a copy kept below as "before"), per step for a play, MSMAModel() and a 30-play PI on the 10 Hz
+replaced (still kpverify's loop for the operators the kernel does not cover: ``solve_euler(...,
+compiled=False)``), per step for a play, MSMAModel() and a 30-play PI on the 10 Hz
 input: warm in this process (and checked bitwise equal), cold in fresh subprocesses (numba import and
 compile with an empty NUMBA_CACHE_DIR; then a second process loading that cache).  A sweep more than 5x
 over the goal is profiled (``--no-profile``).
@@ -21,8 +22,6 @@ import io
 import json
 import os
 import platform
-import bisect
-import math
 import pstats
 import subprocess
 import sys
@@ -32,8 +31,6 @@ import time
 import numpy as np
 
 from kpverify import MSMAModel, Play
-from kpverify.curves import PiecewiseLinear
-from kpverify.operators.generalized_play import GeneralizedPlay
 from kpverify.curves import TanhCurve
 from kpverify.operators.generalized_play import GeneralizedPlay
 from kpverify.operators.parallel import PrandtlIshlinskii
@@ -45,89 +42,6 @@ HZ = (0.01, 0.1, 1.0, 10.0)
 GAINS = (10.0, 50.0)
 PERIODS = 5
 DT = 1e-6
-
-
-# --------------------------------------------------------------------------
-# "before": the pure-Python Euler loop of kpverify/solvers/euler.py as it was before the compiled kernel
-# (issue #14), kept here only as the benchmark's baseline.
-# --------------------------------------------------------------------------
-def _before_scalar_curve(curve):
-    if not isinstance(curve, PiecewiseLinear):
-        return lambda x: float(curve(x))
-    xs, ys = curve.x.tolist(), curve.y.tolist()
-    sl = curve.slopes.tolist()
-    x0, xn, y0, yn = xs[0], xs[-1], ys[0], ys[-1]
-    ls, rs = curve.left_slope, curve.right_slope
-
-    def f(x: float) -> float:
-        if x <= x0:
-            return y0 + ls * (x - x0)
-        if x >= xn:
-            return yn + rs * (x - xn)
-        i = bisect.bisect_right(xs, x) - 1
-        return ys[i] + sl[i] * (x - xs[i])
-
-    return f
-
-
-def _before_stepper(op):
-    if isinstance(op, GeneralizedPlay):
-        gl, gr = _before_scalar_curve(op.left), _before_scalar_curve(op.right)
-
-        def adv(w, u_old, u_new):
-            lo = gr(u_new)
-            hi = gl(u_new)
-            return lo if w < lo else (hi if w > hi else w)
-
-        return adv, (lambda w, u: w)
-    elems = op.elements
-    gls = [_before_scalar_curve(e.left) for e in elems]
-    grs = [_before_scalar_curve(e.right) for e in elems]
-    wts = [float(c) for c in op.weights]
-    k, c0 = float(op.linear_slope), float(op.offset)
-    m = len(elems)
-
-    def adv(ws, u_old, u_new):
-        out = list(ws)
-        for i in range(m):
-            lo = grs[i](u_new)
-            hi = gls[i](u_new)
-            v = out[i]
-            out[i] = lo if v < lo else (hi if v > hi else v)
-        return out
-
-    def outp(ws, u):
-        return c0 + k * u + sum(wt * v for wt, v in zip(wts, ws))
-
-    return adv, outp
-
-
-def euler_before(op, r, K, u0, t_end, dt):
-    """(t, u, w) of the old Python loop (default initial state; every point stored below 200000 steps)."""
-    n = int(math.ceil(min(t_end / dt, 1e300) - 1e-9))
-    every = max(1, n // 200_000)
-    adv, outp = _before_stepper(op)
-    state = op.initial_state(u0, None)
-    if not isinstance(state, float):
-        state = list(np.asarray(state, dtype=float)) if np.ndim(state) else state
-    u = float(u0)
-    w = outp(state, u)
-    ts, us, ws = [0.0], [u], [w]
-    chunk, step = 65536, 0
-    while step < n:
-        m = min(chunk, n - step)
-        tt = (step + np.arange(m)) * dt
-        rr = np.asarray(r(tt), dtype=float).tolist()
-        for i in range(m):
-            h = dt if step + i + 1 < n else t_end - (step + i) * dt
-            u_new = u + h * K * (rr[i] - w)
-            state = adv(state, u, u_new)
-            u = u_new
-            w = outp(state, u)
-            if (step + i + 1) % every == 0 or step + i + 1 == n:
-                ts.append(min((step + i + 1) * dt, t_end)); us.append(u); ws.append(w)
-        step += m
-    return np.asarray(ts), np.asarray(us), np.asarray(ws)
 
 
 def compiled_ops():
@@ -183,7 +97,8 @@ def compiled_vs_before(steps_compiled, steps_before, cold):
         solve_euler(op, r, 10.0, 0.0, None, steps_compiled * DT, DT)
         warm, warm_cpu = (time.perf_counter() - t0) / steps_compiled, (time.process_time() - c0) / steps_compiled
         t0, c0 = time.perf_counter(), time.process_time()
-        tb, ub, wb = euler_before(op, r, 10.0, 0.0, steps_before * DT, DT)
+        before = solve_euler(op, r, 10.0, 0.0, None, steps_before * DT, DT, compiled=False)
+        tb, ub, wb = before.t, before.u, before.w
         bef, bef_cpu = (time.perf_counter() - t0) / steps_before, (time.process_time() - c0) / steps_before
         new = solve_euler(op, r, 10.0, 0.0, None, steps_before * DT, DT)
         same = bool(np.array_equal(new.t, tb) and np.array_equal(new.u, ub) and np.array_equal(new.w, wb))
