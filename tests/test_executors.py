@@ -122,14 +122,14 @@ def test_process_pool_dead_worker_fails_only_its_task():
 @pytest.mark.slow
 def test_process_pool_closing_the_generator_stops_the_workers():
     ex = ProcessExecutor(2)
-    gen = ex.imap_unordered(_sleep, [0.0, 30.0, 30.0, 30.0])
+    gen = ex.imap_unordered(_sleep, [0.0, 300.0, 300.0, 300.0])
     t0 = time.monotonic()
     assert next(gen) == (0, 0.0)
     pids = [p.pid for p in ex.processes()]
     assert len(pids) == 2 and all(_alive(p) for p in pids)
     gen.close()
-    assert _wait_dead(pids, 5.0) == []
-    assert time.monotonic() - t0 < 10
+    assert _wait_dead(pids, 30.0) == []
+    assert time.monotonic() - t0 < 120  # not a timing test: the workers' tasks would sleep 300 s
     ex.close()
     ex.close()  # idempotent
 
@@ -303,7 +303,13 @@ def test_a_port_that_is_not_a_scheduler(monkeypatch):
 
     import kpverify.executors.dask_cluster as ex_mod
 
+    import distributed
+
+    def clients():
+        return {id(o) for o in gc.get_objects() if isinstance(o, distributed.Client)}
+
     monkeypatch.setattr(ex_mod, "CONNECT_TIMEOUT_S", 1.0)
+    before = clients()
     with socket.socket() as srv:
         srv.bind(("127.0.0.1", 0))
         srv.listen(5)
@@ -311,9 +317,10 @@ def test_a_port_that_is_not_a_scheduler(monkeypatch):
         with pytest.raises(ParameterError) as ei:
             make_executor(scheduler=addr)
     assert ei.value.parameter == "scheduler" and addr in str(ei.value)
-    t0 = time.monotonic()
-    gc.collect()  # the half-built Client's __del__ would wait 2 x timeout on a dead loop
-    assert time.monotonic() - t0 < 1.0
+    gc.collect()
+    # no half-built Client is left: its __del__ would wait 2 x timeout on a dead loop (checked by object, not
+    # by a clock: the machines are shared)
+    assert not clients() - before
 
 
 @pytest.mark.slow
@@ -429,11 +436,11 @@ def test_dask_closing_the_generator_closes_its_cluster():
     ex = make_executor(2, kind="dask")
     pids = ex.processes()
     assert len(pids) == 2
-    gen = ex.imap_unordered(_sleep, [0.0, 30.0, 30.0, 30.0])
+    gen = ex.imap_unordered(_sleep, [0.0, 300.0, 300.0, 300.0])
     assert next(gen)[1] == 0.0
     t0 = time.monotonic()
     gen.close()
-    assert time.monotonic() - t0 < 20
+    assert time.monotonic() - t0 < 120  # not a timing test: the workers' tasks would sleep 300 s
     assert ex.client is None and ex.cluster is None
     assert _wait_dead(pids, 10.0) == []
     ex.close()
