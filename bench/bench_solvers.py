@@ -8,10 +8,12 @@ the reference (0.5 s at 10 Hz); (4) the compiled Euler (issue #14) against the p
 replaced (still kpverify's loop for the operators the kernel does not cover: ``solve_euler(...,
 compiled=False)``), per step for a play, MSMAModel() and a 30-play PI on the 10 Hz
 input: warm in this process (and checked bitwise equal), cold in fresh subprocesses (numba import and
-compile with an empty NUMBA_CACHE_DIR; then a second process loading that cache).  A sweep more than 5x
-over the goal is profiled (``--no-profile``).
+compile with an empty NUMBA_CACHE_DIR; then a second process loading that cache); (5) the reference
+solver's smooth pieces (tanh and logistic curves) compiled (``solvers.smooth_kernel``) against scipy's
+DOP853 with the Python right-hand side, CPU per solve and per right-hand side, the difference of u,
+cold and cached first solves.  A sweep more than 5x over the goal is profiled (``--no-profile``).
 
-Run:  python bench/bench_solvers.py [--steps 200000] [--tight] [--no-cold] [--json out.json]
+Run:  python bench/bench_solvers.py [--steps 200000] [--tight] [--no-cold] [--smooth-repeat 5] [--json out.json]
 """
 
 from __future__ import annotations
@@ -31,9 +33,9 @@ import time
 import numpy as np
 
 from kpverify import MSMAModel, Play
-from kpverify.curves import TanhCurve
+from kpverify.curves import LogisticCurve, PiecewiseLinear, TanhCurve
 from kpverify.operators.generalized_play import GeneralizedPlay
-from kpverify.operators.parallel import PrandtlIshlinskii
+from kpverify.operators.parallel import ParallelPlays, PrandtlIshlinskii
 from kpverify.signals import Sine
 from kpverify.solvers import solve
 
@@ -79,6 +81,67 @@ def cold_runs(name, steps, dt):
                                capture_output=True, text=True, check=True)
             out.append(json.loads(p.stdout.strip().splitlines()[-1]))
     return out
+
+
+_COLD_SMOOTH = """
+import json, sys, time
+t0 = time.perf_counter()
+sys.path.insert(0, {bench!r})
+from bench_solvers import smooth_ops
+from kpverify.signals import Sine
+from kpverify.solvers.reference import ReferenceSolver
+op, r = smooth_ops()[sys.argv[1]], Sine(1.0, 1.5, 2.0)
+t1 = time.perf_counter()
+ReferenceSolver(op, r, 10.0).run(0.0, None, 5.0)
+t2 = time.perf_counter()
+print(json.dumps({{"import_s": t1 - t0, "first_s": t2 - t1}}))
+"""
+
+
+def smooth_ops():
+    tanh = GeneralizedPlay(TanhCurve(0.0, 3.0, -0.4, 0.8), TanhCurve(0.0, 3.0, 0.6, 0.8))
+    pl = GeneralizedPlay(PiecewiseLinear([-1.0, 1.0], [0.0, 1.0]), PiecewiseLinear([0.0, 2.0], [0.0, 1.0]))
+    logistic = GeneralizedPlay(LogisticCurve(-1.0, 2.0, -0.7, 0.5), LogisticCurve(-1.0, 2.0, 0.3, 0.5))
+    return {"tanh-play": tanh, "tanh+pl": ParallelPlays([tanh, pl], [0.5, 1.0], 0.1, 0.2),
+            "3 sigmoids": ParallelPlays([tanh, logistic, tanh], [0.3, 0.5, 0.2])}
+
+
+def smooth_pieces(repeat: int, cold: bool) -> list:
+    """The reference solver's smooth pieces compiled (``smooth_kernel``) against scipy's DOP853 with the Python
+    right-hand side (``compiled=False``): r = 1 + 1.5 sin(2 t), K = 10, 5 s from u0 = 0, CPU per solve and per
+    right-hand side, and the largest difference of u on 2001 points (against the solves' error estimates)."""
+    from kpverify.solvers.reference import ReferenceSolver
+
+    r, rows = Sine(1.0, 1.5, 2.0), []
+    ts = np.linspace(0.0, 5.0, 2001)
+    for name, op in smooth_ops().items():
+        ReferenceSolver(op, r, 10.0).run(0.0, None, 0.5)  # compiled (or loaded) once in this process
+        out = {}
+        for compiled in (False, True):
+            c0 = time.process_time()
+            for _ in range(repeat):
+                solver = ReferenceSolver(op, r, 10.0, compiled=compiled)
+                sol = solver.run(0.0, None, 5.0)
+            cpu = (time.process_time() - c0) / repeat
+            c = solver.work_counts()
+            rhs = c["smooth_rhs_compiled"] if compiled else c["smooth_rhs"]
+            out[compiled] = (cpu, rhs, sol)
+        (cs, ns, ss), (cc, nc, sc) = out[False], out[True]
+        row = {"operator": name, "scipy_ms": cs * 1e3, "compiled_ms": cc * 1e3, "speedup": cs / cc,
+               "scipy_rhs": ns, "compiled_rhs": nc, "scipy_us_per_rhs": cs / ns * 1e6,
+               "compiled_us_per_rhs": cc / nc * 1e6,
+               "max_abs_du": float(np.max(np.abs(ss.at(ts)[0] - sc.at(ts)[0]))),
+               "error_estimates": (ss.error_estimate, sc.error_estimate)}
+        if cold:
+            code = _COLD_SMOOTH.format(bench=os.path.dirname(os.path.abspath(__file__)))
+            with tempfile.TemporaryDirectory(prefix="kpverify-numba-cache-") as cache:
+                env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+                runs = [json.loads(subprocess.run([sys.executable, "-c", code, name], env=env, capture_output=True,
+                                                  text=True, check=True).stdout.strip().splitlines()[-1])
+                        for _ in range(2)]
+            row.update({"cold_first_solve_s": runs[0]["first_s"], "cached_first_solve_s": runs[1]["first_s"]})
+        rows.append(row)
+    return rows
 
 
 def compiled_vs_before(steps_compiled, steps_before, cold):
@@ -196,7 +259,8 @@ def main(argv=None) -> int:
     ap.add_argument("--top", type=int, default=15, help="functions shown by the profile")
     ap.add_argument("--compiled-steps", type=int, default=2_000_000, help="steps of the compiled Euler timed per operator")
     ap.add_argument("--before-steps", type=int, default=20_000, help="steps of the old Python loop timed per operator")
-    ap.add_argument("--no-cold", action="store_true", help="skip the cold-start subprocesses of the compiled Euler")
+    ap.add_argument("--no-cold", action="store_true", help="skip the cold-start subprocesses of the compiled kernels")
+    ap.add_argument("--smooth-repeat", type=int, default=5, help="solves timed per operator, smooth pieces")
     ap.add_argument("--json", help="also write the numbers to this file")
     args = ap.parse_args(argv)
 
@@ -275,6 +339,23 @@ def main(argv=None) -> int:
         print("cold = a fresh process with an empty NUMBA_CACHE_DIR: numba import + compile + the run; "
               "cached = a second fresh process loading that cache")
     res["euler_compiled"] = {"signal_ns_per_point": signal_ns, "operators": crow}
+
+    # 5. the reference solver's smooth pieces, compiled against scipy's DOP853
+    srows = smooth_pieces(args.smooth_repeat, not args.no_cold)
+    print("\nthe reference solver's smooth pieces: compiled (smooth_kernel) vs scipy's DOP853 with the Python "
+          "right-hand side, r = 1 + 1.5 sin(2t), K = 10, 5 s (CPU per solve):")
+    print(f"{'operator':>10s} {'scipy ms':>9s} {'compiled ms':>11s} {'speedup':>8s} {'us/rhs scipy':>12s} "
+          f"{'us/rhs compiled':>15s} {'max|du|':>9s} {'err est.':>9s}"
+          + ("" if args.no_cold else f" {'cold 1st solve [s]':>18s} {'cached 1st [s]':>14s}"))
+    for row in srows:
+        line = (f"{row['operator']:>10s} {row['scipy_ms']:9.2f} {row['compiled_ms']:11.2f} {row['speedup']:7.1f}x "
+                f"{row['scipy_us_per_rhs']:12.2f} {row['compiled_us_per_rhs']:15.3f} {row['max_abs_du']:9.1e} "
+                f"{max(row['error_estimates']):9.1e}")
+        if not args.no_cold:
+            line += f" {row['cold_first_solve_s']:18.2f} {row['cached_first_solve_s']:14.2f}"
+        print(line)
+    print("(us/rhs: the whole solve's CPU over its right-hand sides, events and turn searches included)")
+    res["smooth_pieces"] = srows
 
     if ratio > 5 and not args.no_profile:
         prof = profile_sweep(op, args.top)

@@ -156,13 +156,15 @@ class PythonLoopLog:
 
 
 #: the Python loop's own prices (kpverify.work) and the counts they multiply
-LOOP_PRICES = ("PY_EVENT", "PY_SMOOTH_PIECE", "PY_SMOOTH_RHS", "PY_G")
+LOOP_PRICES = ("PY_EVENT", "PY_SMOOTH_PIECE", "PY_SMOOTH_RHS", "PY_G", "PY_SMOOTH_PIECE_COMPILED",
+               "PY_SMOOTH_RHS_COMPILED", "PY_G_COMPILED")
 
 
 def _loop_features(counts: dict, prices: tuple) -> tuple[list, float]:
     """(the counts multiplying LOOP_PRICES, the units of the signal's own prices)."""
     p_eval, p_exp, p_bounds = prices
-    x = [counts["events"] * counts["elements"], counts["smooth_pieces"], counts["smooth_rhs"], counts["g"]]
+    x = [counts["events"] * counts["elements"], counts["smooth_pieces"], counts["smooth_rhs"], counts["g"],
+         counts["smooth_pieces_compiled"], counts["smooth_rhs_compiled"], counts["g_compiled"]]
     signal = (p_eval * (counts["smooth_rhs"] + counts["g"]) + p_exp * counts["linear_evals"]
               + p_bounds * counts["bounds"])
     return x, signal
@@ -218,7 +220,8 @@ def python_dense_prices() -> list:
     tanh = GeneralizedPlay(TanhCurve(0.0, 3.0, -0.4, 0.8), TanhCurve(0.0, 3.0, 0.6, 0.8))
     flat = GeneralizedPlay(PiecewiseLinear([-6, -5, 5, 6], [0, 1, 1, 2]), PiecewiseLinear([-6, 8, 9], [0, 1, 2]))
     train = _signal("sine train")
-    cases = [("tanh play (smooth pieces), sine", tanh, _signal("sine"), 10.0, 0.0, None, 5.0),
+    cases = [("tanh play (compiled smooth pieces), sine", tanh, _signal("sine"), 10.0, 0.0, None, 5.0),
+             ("tanh play (scipy smooth pieces), Fig. 4 burst", tanh, _signal("Fig. 4 burst"), 10.0, 0.0, None, 2.0),
              ("PL play, sine train", flat, train, 4.0, -4.0, 1.0, train.piece_start(40)),
              ("PL play, Fig. 4 burst", flat, _signal("Fig. 4 burst"), 10.0, 0.0, None, 2.0)]
     out = []

@@ -19,7 +19,7 @@ _ROOT = Path(__file__).resolve().parent
 KERNEL_SOURCES = (
     "jitcache.py", "signals/jit.py", "signals/kernels.py", "signals/doubledouble.py", "signals/intervals.py",
     "signals/program.py", "operators/program.py", "solvers/event_loop.py", "solvers/reference.py",
-    "solvers/euler_kernel.py",
+    "solvers/euler_kernel.py", "solvers/smooth_kernel.py", "solvers/views.py",
 )
 
 

@@ -40,6 +40,13 @@ PY_SMOOTH_RHS = 6.0
 PY_G = 17.0
 PY_DENSE_LINEAR = 1.5
 PY_DENSE_SMOOTH = 3.0
+#: the same on a smooth piece compiled (``solvers.smooth_kernel``: tanh and logistic curves on a signal with
+#: a ``SignalProgram``): per piece, right-hand side, evaluation of e and dense point; no signal price (r is
+#: evaluated in the kernel)
+PY_SMOOTH_PIECE_COMPILED = 60.0
+PY_SMOOTH_RHS_COMPILED = 0.08
+PY_G_COMPILED = 3.0
+PY_DENSE_SMOOTH_COMPILED = 0.3
 #: per bracket the proof checker's event search examines (kpverify.proofs.flow; Arb ball arithmetic): proofs
 #: run on every significant violation and shrink step, so a shrinking budget must count them
 PROOF_BRACKET = 60.0
@@ -77,12 +84,17 @@ def python_loop_units(counts: dict, r) -> float:
     signal ``r``."""
     p_eval, p_exp, p_bounds = signal_prices(r)
     return (PY_EVENT * counts["events"] * counts["elements"] + PY_SMOOTH_PIECE * counts["smooth_pieces"]
-            + (PY_SMOOTH_RHS + p_eval) * counts["smooth_rhs"] + (PY_G + p_eval) * counts["g"] + p_exp * counts["linear_evals"] + p_bounds * counts["bounds"])
+            + (PY_SMOOTH_RHS + p_eval) * counts["smooth_rhs"] + (PY_G + p_eval) * counts["g"]
+            + p_exp * counts["linear_evals"] + p_bounds * counts["bounds"]
+            + PY_SMOOTH_PIECE_COMPILED * counts.get("smooth_pieces_compiled", 0)
+            + PY_SMOOTH_RHS_COMPILED * counts.get("smooth_rhs_compiled", 0) + PY_G_COMPILED * counts.get("g_compiled", 0))
 
 
-def python_dense_units(linear_points: int, smooth_points: int, r) -> float:
-    """Units of the Python loop's dense output: points on linear pieces (a closed form each) and on smooth ones."""
-    return linear_points * (PY_DENSE_LINEAR + signal_prices(r)[1]) + smooth_points * PY_DENSE_SMOOTH
+def python_dense_units(linear_points: int, smooth_points: int, r, compiled_smooth_points: int = 0) -> float:
+    """Units of the Python loop's dense output: points on linear pieces (a closed form each), on smooth ones, and
+    on compiled smooth ones."""
+    return (linear_points * (PY_DENSE_LINEAR + signal_prices(r)[1]) + smooth_points * PY_DENSE_SMOOTH
+            + compiled_smooth_points * PY_DENSE_SMOOTH_COMPILED)
 
 _ACTIVE: contextvars.ContextVar["WorkMeter | None"] = contextvars.ContextVar("kpverify_work", default=None)
 

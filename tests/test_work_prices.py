@@ -23,9 +23,9 @@ FLAT = GeneralizedPlay(PiecewiseLinear([-6, -5, 5, 6], [0, 1, 1, 2]), PiecewiseL
 SINE = Sine(1.0, 1.5, 2.0)
 
 
-def _python_solve(op, r, K=5.0, t_end=3.0):
+def _python_solve(op, r, K=5.0, t_end=3.0, compiled=False):
     with WorkMeter() as meter:
-        sol = ReferenceSolver(op, r, K, compiled=False).run(0.0, None, t_end)
+        sol = ReferenceSolver(op, r, K, compiled=compiled).run(0.0, None, t_end)
     return sol, meter
 
 
@@ -43,14 +43,35 @@ def test_a_python_loop_solve_is_charged_its_counts(op, r):
         assert counts["smooth_pieces"] >= 1 and counts["smooth_rhs"] == sol.nfev and counts["linear_evals"] == 0
     else:
         assert counts["smooth_pieces"] == counts["smooth_rhs"] == 0 and counts["linear_evals"] == sol.nfev
+    assert counts["smooth_pieces_compiled"] == counts["smooth_rhs_compiled"] == counts["g_compiled"] == 0
+
+
+@pytest.mark.parametrize("r", [SINE, PiecewiseLinearSignal([0, 1, 2], [0.0, 2.0, -1.0]), SaturatingBurst.paper_fig4()],
+                         ids=["sine", "PL signal", "burst"])
+def test_smooth_pieces_are_charged_compiled_where_the_kernel_covers_them(r):
+    """Tanh curves on a signal with a compiled form: the compiled pieces' prices (no signal price on their
+    right-hand sides); on the burst (no compiled form) scipy's DOP853 and the Python prices."""
+    sol, meter = _python_solve(TANH, r, compiled=True)
+    counts = sol.work_counts
+    assert meter.by_kind == {work.PYTHON: work.python_loop_units(counts, r)}
+    compiled = not isinstance(r, SaturatingBurst)
+    if compiled:
+        assert counts["smooth_pieces_compiled"] >= 1 and counts["smooth_rhs_compiled"] == sol.nfev
+        assert counts["g_compiled"] > 0 and counts["smooth_pieces"] == counts["smooth_rhs"] == counts["g"] == 0
+    else:
+        assert counts["smooth_pieces"] >= 1 and counts["smooth_rhs"] == sol.nfev and counts["smooth_pieces_compiled"] == 0
+    assert counts["linear_evals"] == 0
 
 
 def test_each_count_is_charged_at_its_price():
     r = SINE
     p_eval, p_exp, p_bounds = r.work_prices
-    zero = dict(events=0, elements=1, smooth_pieces=0, smooth_rhs=0, g=0, linear_evals=0, bounds=0)
+    zero = dict(events=0, elements=1, smooth_pieces=0, smooth_rhs=0, g=0, linear_evals=0, bounds=0,
+                smooth_pieces_compiled=0, smooth_rhs_compiled=0, g_compiled=0)
     price = {"events": work.PY_EVENT, "smooth_pieces": work.PY_SMOOTH_PIECE, "smooth_rhs": work.PY_SMOOTH_RHS + p_eval,
-             "g": work.PY_G + p_eval, "linear_evals": p_exp, "bounds": p_bounds}
+             "g": work.PY_G + p_eval, "linear_evals": p_exp, "bounds": p_bounds,
+             "smooth_pieces_compiled": work.PY_SMOOTH_PIECE_COMPILED, "smooth_rhs_compiled": work.PY_SMOOTH_RHS_COMPILED,
+             "g_compiled": work.PY_G_COMPILED}
     for name, expected in price.items():
         assert work.python_loop_units(dict(zero, **{name: 1}), r) == expected, name
     # events are charged per element of a sum of plays
@@ -61,7 +82,9 @@ def test_dense_output_is_charged_per_point_by_piece_kind():
     ts = np.linspace(0.0, 3.0, 101)
     linear, _ = _python_solve(FLAT, SINE)
     smooth, _ = _python_solve(TANH, SINE)
-    for sol, per_point in ((linear, work.PY_DENSE_LINEAR + SINE.work_prices[1]), (smooth, work.PY_DENSE_SMOOTH)):
+    compiled, _ = _python_solve(TANH, SINE, compiled=True)
+    for sol, per_point in ((linear, work.PY_DENSE_LINEAR + SINE.work_prices[1]), (smooth, work.PY_DENSE_SMOOTH),
+                           (compiled, work.PY_DENSE_SMOOTH_COMPILED)):
         with WorkMeter() as meter:
             sol.at(ts)
         assert meter.by_kind == {work.PYTHON_DENSE: pytest.approx(per_point * ts.size, rel=1e-12)}

@@ -191,6 +191,22 @@ class _ClampCurve(Curve):
         """An upper bound: the clamp is no steeper than either curve."""
         return max(self.left.modulus(h, M), self.right.modulus(h, M))
 
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """The curves' own breakpoints and the ends of {gamma_r = w} and {gamma_l = w}: where the clamp switches
+        between w and a curve (the branch's kinks, at which the reference solver starts a new smooth piece)."""
+        cached = self.__dict__.get("_breakpoints")
+        if cached is None:
+            from ..curves import level_set
+
+            pts = [np.asarray(self.left.breakpoints, dtype=float), np.asarray(self.right.breakpoints, dtype=float)]
+            for c in (self.left, self.right):
+                ends = level_set(c, self.w)
+                if ends is not None:
+                    pts.append(np.array([e for e in ends if math.isfinite(e)], dtype=float))
+            cached = self.__dict__["_breakpoints"] = np.unique(np.concatenate(pts))
+        return cached
+
     def derivative(self, x):
         l, r = self.left(x), self.right(x)
         out = np.where(r > self.w, self.right.derivative(x), np.where(l < self.w, self.left.derivative(x), 0.0))

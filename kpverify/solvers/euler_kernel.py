@@ -25,7 +25,7 @@ from ..jitcache import njit
 PL, TANH, LOGISTIC = 0, 1, 2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _curve(x, xs, ys, sl, a, b, ls, rs):
     """The value at x of the piecewise-linear curve on knots xs[a:b] (``euler.scalar_curve``'s formulas)."""
     x0 = xs[a]
@@ -46,7 +46,7 @@ def _curve(x, xs, ys, sl, a, b, ls, rs):
     return ys[i] + sl[i] * (x - xs[i])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sigmoid(x, kind, lower, upper, center, scale):
     """A sigmoid curve at x (``Sigmoid.__call__``'s scalar path, operation for operation)."""
     z = (x - center) / scale
@@ -57,6 +57,21 @@ def _sigmoid(x, kind, lower, upper, center, scale):
     else:
         s = math.exp(z) / (1.0 + math.exp(z))
     return lower + (upper - lower) * s
+
+
+@njit(cache=True, inline="always")
+def bounds_at(x, j, kinds, par, xs, ys, sl, lo, hi, ls, rs):
+    """(gamma_r,j(x), gamma_l,j(x)) of element j of a plan."""
+    a, b = 2 * j + 1, 2 * j  # gamma_r, gamma_l
+    if kinds[a] == PL:
+        low = _curve(x, xs, ys, sl, lo[a], hi[a], ls[a], rs[a])
+    else:
+        low = _sigmoid(x, kinds[a], par[a, 0], par[a, 1], par[a, 2], par[a, 3])
+    if kinds[b] == PL:
+        high = _curve(x, xs, ys, sl, lo[b], hi[b], ls[b], rs[b])
+    else:
+        high = _sigmoid(x, kinds[b], par[b, 0], par[b, 1], par[b, 2], par[b, 3])
+    return low, high
 
 
 @njit(cache=True)
@@ -73,15 +88,7 @@ def run_chunk(rr, step0, n, dt, t_end, K, u, w, state, scalar, weights, c0, k,
         h = dt if s + 1 < n else t_end - s * dt
         u_new = u + h * K * (rr[i] - w)
         for j in range(m):
-            a, b = 2 * j + 1, 2 * j  # gamma_r, gamma_l
-            if kinds[a] == PL:
-                low = _curve(u_new, xs, ys, sl, lo[a], hi[a], ls[a], rs[a])
-            else:
-                low = _sigmoid(u_new, kinds[a], par[a, 0], par[a, 1], par[a, 2], par[a, 3])
-            if kinds[b] == PL:
-                high = _curve(u_new, xs, ys, sl, lo[b], hi[b], ls[b], rs[b])
-            else:
-                high = _sigmoid(u_new, kinds[b], par[b, 0], par[b, 1], par[b, 2], par[b, 3])
+            low, high = bounds_at(u_new, j, kinds, par, xs, ys, sl, lo, hi, ls, rs)
             v = state[j]
             state[j] = low if v < low else (high if v > high else v)
         u = u_new

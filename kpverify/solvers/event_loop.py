@@ -19,29 +19,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba.core.extending import intrinsic
-from numba.np.arrayobj import populate_array
 
 from ..jitcache import njit
 
 from ..signals.jit import phi1 as _phi1
 from ..signals.jit import r_dbounds, r_deriv, r_eval, r_exp_integral, r_exp_integral_value
 from . import reference
-
-
-@intrinsic
-def borrowed(typingctx, arr):
-    """A view of ``arr`` without its reference count (no meminfo): numba's atomic incref/decref of the
-    arrays passed down the hot path took half the loop's time.  The caller keeps ``arr`` alive."""
-
-    def codegen(context, builder, sig, args):
-        src = context.make_array(sig.args[0])(context, builder, args[0])
-        out = context.make_array(sig.return_type)(context, builder)
-        populate_array(out, data=src.data, shape=src.shape, strides=src.strides, itemsize=src.itemsize,
-                       meminfo=None)
-        return out._getvalue()
-
-    return arr(arr), codegen
+from .views import borrowed  # numba's atomic incref/decref of the arrays passed down took half the loop's time
 
 
 #: one source with the Python loop: its plain-float helpers, compiled as they are

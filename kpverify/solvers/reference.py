@@ -105,6 +105,66 @@ class _SmoothPiece:
         return float(self.r(tr)) - self.w_of_u(u)
 
 
+class _CompiledSmoothPiece(_SmoothPiece):
+    """``_SmoothPiece`` with its DOP853 integration, interpolant and e = r - phi compiled (``smooth_kernel``).
+
+    For operators the forward Euler's kernel covers (plays of piecewise-linear, tanh and logistic curves)
+    on signals with a ``SignalProgram``; the branch is the clamp of the phase-start ``state``.
+    """
+
+    #: most DOP853 steps of one piece (a smooth right-hand side at rtol 1e-13 takes tens)
+    MAX_STEPS = 1_000_000
+
+    def __init__(self, r, K, t_a, u_a, branch, t_win, sig, plan, state):
+        from . import smooth_kernel as sk
+
+        self.r, self.K, self.t_a, self.u_a, self.branch = r, K, t_a, u_a, branch
+        self.lam = K * branch.lipschitz
+        self.s = math.nan
+        scale = max(1.0, abs(u_a))
+        self._sk = sk
+        self._plan = (np.array(np.atleast_1d(np.asarray(state, dtype=float)), dtype=float), plan["scalar"],
+                      plan["weights"], plan["c0"], plan["k"], plan["kinds"], plan["par"], plan["xs"], plan["ys"],
+                      plan["sl"], plan["lo"], plan["hi"], plan["ls"], plan["rs"])
+        self._sig = sig.arrays
+        status, self.ts, self.yo, self.F, nfev = sk.integrate(
+            float(t_a), float(u_a), float(t_win), self.RTOL, self.RTOL * scale, self.MAX_STEPS, *sk.COEFFICIENTS,
+            float(K), *self._sig, *self._plan)
+        if status != sk.FINISHED or self.ts.size < 2:
+            why = "a step below the float spacing" if status == sk.TOO_SMALL_STEP else f"{self.MAX_STEPS} steps"
+            raise ParameterError("t_end", f"a horizon the smooth-branch integrator (DOP853) covers: it needed {why} "
+                                 f"on [{t_a:.6g}, {t_win:.6g}]", t_win)
+        self.nfev = int(nfev)
+        self.ng = 0
+        self.err = 10 * self.RTOL * scale * max(1.0, K * (t_win - t_a))
+        self.t_limit = t_win
+        self._t_left = math.nextafter(t_win, -math.inf)
+        self._t_last = float(self.ts[-1])
+
+    def u(self, t: float) -> float:
+        if t <= self.t_a:
+            return self.u_a
+        return float(self._sk.dense(self.ts, self.yo, self.F, min(t, self._t_last)))
+
+    def u_many(self, t: np.ndarray) -> np.ndarray:
+        t = np.ascontiguousarray(t, dtype=float)
+        out = self._sk.dense_many(self.ts, self.yo, self.F, float(self.t_a), float(self.u_a), self._t_last, t.ravel())
+        return out.reshape(t.shape)
+
+    def w_of_u(self, u: float) -> float:
+        return float(self._sk.branch_value(float(u), *self._plan))
+
+    def w_many(self, u: np.ndarray) -> np.ndarray:
+        return self._sk.branch_many(np.ascontiguousarray(u, dtype=float), *self._plan)
+
+    def g(self, t: float, u: float | None = None) -> float:
+        self.ng += 1
+        if u is None:
+            u = self.u(t)
+        tr = self._t_left if t >= self.t_limit else t
+        return float(self._sk.gap(float(tr), float(u), *self._sig, *self._plan))
+
+
 class _Piece:
     """The linear ODE on one piece of the branch, started at (t_a, u_a, w_a)."""
 
@@ -136,6 +196,16 @@ class _Piece:
             u = self.u(t)
         tr = self._t_left if t >= self.t_limit else t
         return float(self.r(tr)) - self.w_of_u(u)
+
+
+def _next_knot(X: np.ndarray, u: float, d: int) -> tuple[int, float]:
+    """(j, x): the piece j of the sorted knots X that u enters moving in direction d, and its end x beyond u (+-inf
+    past the last knot)."""
+    if d > 0:
+        j = int(np.searchsorted(X, u, side="right"))
+        return j, (X[j] if j < X.size else math.inf)
+    j = int(np.searchsorted(X, u, side="left"))
+    return j, (X[j - 1] if j > 0 else -math.inf)
 
 
 def _tau_forward(dg: float, B: float, lam: float, tol: float) -> float:
@@ -183,7 +253,9 @@ class ReferenceSolver:
         self.nfev = 0
         self.nbounds = 0
         # what the Python loop's work units count (``work_counts``; kpverify.work.python_loop_units)
-        self.counts = {"events": 0, "smooth_pieces": 0, "smooth_rhs": 0, "g": 0}
+        self.counts = {"events": 0, "smooth_pieces": 0, "smooth_rhs": 0, "g": 0, "smooth_pieces_compiled": 0,
+                       "smooth_rhs_compiled": 0, "g_compiled": 0}
+        self._smooth_kernel = False  # (SignalProgram, Euler plan) of compiled smooth pieces, None, or not yet known
         self.elements = max(1, len(getattr(op, "elements", ())))
         self.segments: list[tuple] = []  # (t_a, t_b, u_a, w_a, s)
         self.events: list[Event] = []
@@ -198,8 +270,25 @@ class ReferenceSolver:
         """The Python loop's counts so far: events, smooth pieces and their right-hand sides, evaluations of
         e = r - w, closed-form evaluations on linear pieces, enclosures of r' (and the operator's elements)."""
         # every evaluation not on a smooth piece is a closed form on a linear one
-        return dict(self.counts, linear_evals=self.nfev - self.counts["smooth_rhs"], bounds=self.nbounds,
+        c = self.counts
+        return dict(c, linear_evals=self.nfev - c["smooth_rhs"] - c["smooth_rhs_compiled"], bounds=self.nbounds,
                     elements=self.elements)
+
+    def _smooth_piece(self, t, u, branch, t_win, state):
+        """The piece on a smooth branch: compiled where the signal and the operator have compiled forms (and
+        ``compiled``), else scipy's DOP853 (the Python loop's independent check keeps ``compiled=False``)."""
+        if self._smooth_kernel is False:
+            self._smooth_kernel = None
+            sig = signal_program(self.r) if self.compiled else None
+            if sig is not None:
+                from .euler import kernel_plan
+
+                plan = _memo(self.op, "euler_plan", lambda: kernel_plan(self.op))
+                self._smooth_kernel = None if plan is None else (sig, plan)
+        if self._smooth_kernel is None:
+            return _SmoothPiece(self.r, self.K, t, u, branch, t_win)
+        sig, plan = self._smooth_kernel
+        return _CompiledSmoothPiece(self.r, self.K, t, u, branch, t_win, sig, plan, state)
 
     def _python_work(self) -> float:
         """Work units of the Python loop so far (``kpverify.work.python_loop_units``)."""
@@ -371,19 +460,16 @@ class ReferenceSolver:
                 phase = (d, state, u, branch, t)
             d, state_s, u_s, branch, t_phase = phase
             if getattr(branch, "is_piecewise_linear", False):
-                X = branch.x
                 _, slopes = branch.segments()
-                if d > 0:
-                    j = int(np.searchsorted(X, u, side="right"))
-                    x_end = X[j] if j < X.size else math.inf
-                else:
-                    j = int(np.searchsorted(X, u, side="left"))
-                    x_end = X[j - 1] if j > 0 else -math.inf
+                j, x_end = _next_knot(branch.x, u, d)
                 s = float(slopes[j])
                 piece = _Piece(r, K, t, u, w, s, t_limit=t_win)
             else:
-                piece = _SmoothPiece(r, K, t, u, branch, t_win)
-                x_end, s = d * math.inf, math.nan
+                # a kink of the branch (a curve's knot, or where an element's clamp switches) ends the piece: DOP853
+                # starts afresh there, so its error control never integrates across a jump of phi'
+                _, x_end = _next_knot(_memo(branch, "kinks", lambda: np.asarray(branch.breakpoints, dtype=float)), u, d)
+                piece = self._smooth_piece(t, u, branch, t_win, state_s)
+                s = math.nan
                 self.err += piece.err
             event, t_new, u_new = self._integrate_piece(piece, d, t, rt - w, t_win, x_end, tol, h_min, h)
             h = max(self._last_h, h_min)
@@ -400,10 +486,15 @@ class ReferenceSolver:
             self.err += 8 * EPS * (abs(u) + abs(u_new) + abs(w) * (t_new - t) * K + abs(w_new))
             self.nfev += piece.nfev
             c = self.counts
-            c["g"] += piece.ng
-            if isinstance(piece, _SmoothPiece):
-                c["smooth_pieces"] += 1
-                c["smooth_rhs"] += piece.nfev
+            if isinstance(piece, _CompiledSmoothPiece):
+                c["g_compiled"] += piece.ng
+                c["smooth_pieces_compiled"] += 1
+                c["smooth_rhs_compiled"] += piece.nfev
+            else:
+                c["g"] += piece.ng
+                if isinstance(piece, _SmoothPiece):
+                    c["smooth_pieces"] += 1
+                    c["smooth_rhs"] += piece.nfev
             self._record(t, t_new, u, w, s, piece)
             t, u, w = t_new, u_new, w_new
             ts.append(t), us.append(u), ws.append(w)
@@ -529,11 +620,12 @@ class ReferenceSolver:
         seg = self.segments
         if not seg or times.size == 0:
             return 0.0
-        smooth = _memo(self, "smooth_segments", lambda: np.asarray([s[5] is not None for s in seg]))
+        kind = _memo(self, "smooth_segments", lambda: np.asarray(
+            [0 if s[5] is None else (2 if isinstance(s[5], _CompiledSmoothPiece) else 1) for s in seg]))
         starts = _memo(self, "segment_starts", lambda: np.asarray([s[0] for s in seg]))
         idx = np.clip(np.searchsorted(starts, times.ravel(), side="right") - 1, 0, len(seg) - 1)
-        n_smooth = int(np.count_nonzero(smooth[idx]))
-        return python_dense_units(times.size - n_smooth, n_smooth, self.r)
+        n_smooth, n_compiled = int(np.count_nonzero(kind[idx] == 1)), int(np.count_nonzero(kind[idx] == 2))
+        return python_dense_units(times.size - n_smooth - n_compiled, n_smooth, self.r, n_compiled)
 
     def _dense(self, times: np.ndarray):
         seg = self.segments
@@ -550,6 +642,11 @@ class ReferenceSolver:
         order = np.argsort(flat_i, kind="stable")
         for at in np.split(order, np.flatnonzero(np.diff(flat_i[order])) + 1):  # the times of one piece
             t_a, t_b, u_a, w_a, s, smooth = seg[flat_i[at[0]]]
+            if isinstance(smooth, _CompiledSmoothPiece):  # interpolant and branch compiled, all its times at once
+                uu = smooth.u_many(np.minimum(flat_t[at], t_b))
+                u_out.flat[at] = uu
+                w_out.flat[at] = smooth.w_many(uu)
+                continue
             if smooth is not None:  # its DOP853 interpolant at all its times at once
                 p, uu = smooth, smooth.u_many(np.minimum(flat_t[at], t_b)).tolist()
             else:
