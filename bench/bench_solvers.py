@@ -106,6 +106,22 @@ def smooth_ops():
             "3 sigmoids": ParallelPlays([tanh, logistic, tanh], [0.3, 0.5, 0.2])}
 
 
+def _kernel_ns_per_rhs(sol, repeat: int = 200) -> float:
+    """CPU ns per right-hand side of the DOP853 kernel alone, re-integrating the solve's longest compiled piece."""
+    from kpverify.solvers import smooth_kernel as sk
+    from kpverify.solvers.reference import _CompiledSmoothPiece
+
+    pieces = [s[5] for s in sol._dense.__self__.segments if isinstance(s[5], _CompiledSmoothPiece)]
+    p = max(pieces, key=lambda q: q.nfev)
+    args = (float(p.t_a), float(p.u_a), float(p.t_limit), p.RTOL, p.RTOL * max(1.0, abs(p.u_a)), p.MAX_STEPS,
+            *sk.COEFFICIENTS, float(p.K), *p._sig, *p._plan)
+    nfev = sk.integrate(*args)[4]
+    c0 = time.process_time()
+    for _ in range(repeat):
+        sk.integrate(*args)
+    return (time.process_time() - c0) / repeat / nfev * 1e9
+
+
 def smooth_pieces(repeat: int, cold: bool) -> list:
     """The reference solver's smooth pieces compiled (``smooth_kernel``) against scipy's DOP853 with the Python
     right-hand side (``compiled=False``): r = 1 + 1.5 sin(2 t), K = 10, 5 s from u0 = 0, CPU per solve and per
@@ -127,9 +143,10 @@ def smooth_pieces(repeat: int, cold: bool) -> list:
             rhs = c["smooth_rhs_compiled"] if compiled else c["smooth_rhs"]
             out[compiled] = (cpu, rhs, sol)
         (cs, ns, ss), (cc, nc, sc) = out[False], out[True]
+        kernel_ns = _kernel_ns_per_rhs(sc)
         row = {"operator": name, "scipy_ms": cs * 1e3, "compiled_ms": cc * 1e3, "speedup": cs / cc,
                "scipy_rhs": ns, "compiled_rhs": nc, "scipy_us_per_rhs": cs / ns * 1e6,
-               "compiled_us_per_rhs": cc / nc * 1e6,
+               "compiled_us_per_rhs": cc / nc * 1e6, "kernel_ns_per_rhs": kernel_ns,
                "max_abs_du": float(np.max(np.abs(ss.at(ts)[0] - sc.at(ts)[0]))),
                "error_estimates": (ss.error_estimate, sc.error_estimate)}
         if cold:
@@ -274,8 +291,12 @@ def main(argv=None) -> int:
           f"printed too); MSMAModel() defaults, u0 = 0")
 
     # 1. the reference sweep
+    c0 = time.process_time()
+    solve(op, Sine.paper_fig5(1.0), K=10.0, u0=0.0, t_end=0.1, method="reference")  # load (or compile) the kernel
+    load_cpu = time.process_time() - c0
     total, cpu, rows = reference_sweep(op)
-    print(f"\nFig. 5 sweep, method='reference', {PERIODS} periods per case:")
+    print(f"\nFig. 5 sweep, method='reference', {PERIODS} periods per case (warm: the first solve of this process, "
+          f"which loads or compiles the kernel, took {load_cpu:.2f} s CPU before it):")
     print(f"{'f [Hz]':>7s} {'K':>4s} {'t_end [s]':>10s} {'wall [s]':>9s} {'cpu [s]':>8s} {'events':>7s} {'nfev':>7s} "
           f"{'error_estimate':>15s}")
     for row in rows:
@@ -345,16 +366,18 @@ def main(argv=None) -> int:
     print("\nthe reference solver's smooth pieces: compiled (smooth_kernel) vs scipy's DOP853 with the Python "
           "right-hand side, r = 1 + 1.5 sin(2t), K = 10, 5 s (CPU per solve):")
     print(f"{'operator':>10s} {'scipy ms':>9s} {'compiled ms':>11s} {'speedup':>8s} {'us/rhs scipy':>12s} "
-          f"{'us/rhs compiled':>15s} {'max|du|':>9s} {'err est.':>9s}"
+          f"{'us/rhs compiled':>15s} {'kernel ns/rhs':>13s} {'max|du|':>9s} {'err est.':>9s}"
           + ("" if args.no_cold else f" {'cold 1st solve [s]':>18s} {'cached 1st [s]':>14s}"))
     for row in srows:
         line = (f"{row['operator']:>10s} {row['scipy_ms']:9.2f} {row['compiled_ms']:11.2f} {row['speedup']:7.1f}x "
-                f"{row['scipy_us_per_rhs']:12.2f} {row['compiled_us_per_rhs']:15.3f} {row['max_abs_du']:9.1e} "
+                f"{row['scipy_us_per_rhs']:12.2f} {row['compiled_us_per_rhs']:15.3f} {row['kernel_ns_per_rhs']:13.1f} "
+                f"{row['max_abs_du']:9.1e} "
                 f"{max(row['error_estimates']):9.1e}")
         if not args.no_cold:
             line += f" {row['cold_first_solve_s']:18.2f} {row['cached_first_solve_s']:14.2f}"
         print(line)
-    print("(us/rhs: the whole solve's CPU over its right-hand sides, events and turn searches included)")
+    print("(us/rhs: the whole solve's CPU over its right-hand sides, events and turn searches included; kernel ns/rhs: "
+          "the DOP853 kernel alone on the solve's longest piece)")
     res["smooth_pieces"] = srows
 
     if ratio > 5 and not args.no_profile:
