@@ -44,7 +44,7 @@ PY_DENSE_SMOOTH = 3.0
 #: a ``SignalProgram``): per piece, right-hand side, evaluation of e and dense point; no signal price (r is
 #: evaluated in the kernel)
 PY_SMOOTH_PIECE_COMPILED = 60.0
-PY_SMOOTH_RHS_COMPILED = 0.08
+PY_SMOOTH_RHS_COMPILED = 0.1
 PY_G_COMPILED = 3.0
 PY_DENSE_SMOOTH_COMPILED = 0.3
 #: per bracket the proof checker's event search examines (kpverify.proofs.flow; Arb ball arithmetic): proofs

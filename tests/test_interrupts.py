@@ -84,6 +84,9 @@ def test_outside_catch_interrupts_the_same_callback_prints_a_traceback():
     """The scenario is real: without ``catch_interrupts`` the same callback prints the traceback CI saw."""
     script = textwrap.dedent("""
         import gc, signal
+        # Python's own Ctrl-C handler, whatever this process inherited (a background job starts with SIGINT
+        # ignored, and then Python installs none)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         def callback(phase, info):
             if phase == "start":
                 signal.raise_signal(signal.SIGINT)

@@ -48,7 +48,7 @@ def branch_value(v, state, scalar, weights, c0, k, kinds, par, xs, ys, sl, lo, h
     return c0 + k * v + acc
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always")  # inlined at its five sites: ~2x faster a call, ~7 s more to compile once
 def _rhs(t, y, K, codes, offs, sizes, d, state, scalar, weights, c0, k, kinds, par, xs, ys, sl, lo, hi, ls, rs):
     return K * (r_eval(codes, offs, sizes, d, t)
                 - branch_value(y, state, scalar, weights, c0, k, kinds, par, xs, ys, sl, lo, hi, ls, rs))
