@@ -70,14 +70,15 @@ print(json.dumps({{"import_s": t1 - t0, "first_s": t2 - t1, "first_cpu_s": c2 - 
 """
 
 
-def cold_runs(name, steps, dt):
-    """Two fresh processes sharing one empty NUMBA_CACHE_DIR: the first compiles, the second loads the cache."""
-    code = _COLD.format(bench=os.path.dirname(os.path.abspath(__file__)))
+def cold_runs(template, *args):
+    """Two fresh processes running ``template`` (its last line of output is JSON) with ``args``, sharing one empty
+    NUMBA_CACHE_DIR: the first compiles, the second loads the cache."""
+    code = template.format(bench=os.path.dirname(os.path.abspath(__file__)))
     out = []
     with tempfile.TemporaryDirectory(prefix="kpverify-numba-cache-") as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
         for _ in range(2):
-            p = subprocess.run([sys.executable, "-c", code, name, str(steps), repr(dt)], env=env,
+            p = subprocess.run([sys.executable, "-c", code, *map(str, args)], env=env,
                                capture_output=True, text=True, check=True)
             out.append(json.loads(p.stdout.strip().splitlines()[-1]))
     return out
@@ -150,12 +151,7 @@ def smooth_pieces(repeat: int, cold: bool) -> list:
                "max_abs_du": float(np.max(np.abs(ss.at(ts)[0] - sc.at(ts)[0]))),
                "error_estimates": (ss.error_estimate, sc.error_estimate)}
         if cold:
-            code = _COLD_SMOOTH.format(bench=os.path.dirname(os.path.abspath(__file__)))
-            with tempfile.TemporaryDirectory(prefix="kpverify-numba-cache-") as cache:
-                env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-                runs = [json.loads(subprocess.run([sys.executable, "-c", code, name], env=env, capture_output=True,
-                                                  text=True, check=True).stdout.strip().splitlines()[-1])
-                        for _ in range(2)]
+            runs = cold_runs(_COLD_SMOOTH, name)
             row.update({"cold_first_solve_s": runs[0]["first_s"], "cached_first_solve_s": runs[1]["first_s"]})
         rows.append(row)
     return rows
@@ -186,7 +182,7 @@ def compiled_vs_before(steps_compiled, steps_before, cold):
                "warm_cpu_ns_per_step": 1e9 * warm_cpu, "before_ns_per_step": 1e9 * bef,
                "before_cpu_ns_per_step": 1e9 * bef_cpu, "bitwise_equal": same, "speedup": bef / warm}
         if cold:
-            first, cached = cold_runs(name, steps_compiled, DT)
+            first, cached = cold_runs(_COLD, name, steps_compiled, repr(DT))
             row.update({"cold_first_call_s": first["first_s"], "cold_first_call_cpu_s": first["first_cpu_s"],
                         "cold_second_call_s": first["second_s"], "cached_first_call_s": cached["first_s"],
                         "import_s": first["import_s"], "numba_loaded_by_import": False})

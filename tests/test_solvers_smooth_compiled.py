@@ -141,18 +141,17 @@ def test_a_monotone_smooth_solve_matches_mpmath(curve, K):
     T = 3.0
     sol = solve(op, Constant(R), K=K, u0=u0, t_end=T)
     assert any(isinstance(p, _CompiledSmoothPiece) for p in _pieces(sol))
-    mpmath.mp.dps = 30
-    lo, up, c, s = (mpmath.mpf(v) for v in (curve.lower, curve.upper, curve.center, curve.scale))
-    if isinstance(curve, TanhCurve):
-        gamma = lambda u: lo + (up - lo) * (1 + mpmath.tanh((u - c) / s)) / 2  # noqa: E731
-    else:
-        gamma = lambda u: lo + (up - lo) / (1 + mpmath.exp(-(u - c) / s))  # noqa: E731
-    f = mpmath.odefun(lambda t, u: mpmath.mpf(K) * (mpmath.mpf(R) - gamma(u)), 0, mpmath.mpf(u0))
     ts = np.linspace(0.0, T, 13)
     u, _ = sol.at(ts)
-    exact = np.array([float(f(mpmath.mpf(float(t)))) for t in ts])
+    with mpmath.workdps(30):
+        lo, up, c, s = (mpmath.mpf(v) for v in (curve.lower, curve.upper, curve.center, curve.scale))
+        if isinstance(curve, TanhCurve):
+            gamma = lambda u: lo + (up - lo) * (1 + mpmath.tanh((u - c) / s)) / 2  # noqa: E731
+        else:
+            gamma = lambda u: lo + (up - lo) / (1 + mpmath.exp(-(u - c) / s))  # noqa: E731
+        f = mpmath.odefun(lambda t, u: mpmath.mpf(K) * (mpmath.mpf(R) - gamma(u)), 0, mpmath.mpf(u0))
+        exact = np.array([float(f(mpmath.mpf(float(t)))) for t in ts])
     assert np.max(np.abs(u - exact)) <= max(sol.error_estimate, 1e-12)
-    mpmath.mp.dps = 15
 
 
 # --- 4. a piece it cannot cover ------------------------------------------------------------------------------

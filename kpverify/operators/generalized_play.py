@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from ..clamps import clamp, clamp_scan
-from ..curves import Curve, CurveRange, PiecewiseLinear, check_ordered
+from ..curves import Curve, CurveRange, PiecewiseLinear, check_ordered, level_set
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import finite_float, operator_number
 from .base import HysteresisOperator
@@ -197,8 +197,6 @@ class _ClampCurve(Curve):
         between w and a curve (the branch's kinks, at which the reference solver starts a new smooth piece)."""
         cached = self.__dict__.get("_breakpoints")
         if cached is None:
-            from ..curves import level_set
-
             pts = [np.asarray(self.left.breakpoints, dtype=float), np.asarray(self.right.breakpoints, dtype=float)]
             for c in (self.left, self.right):
                 ends = level_set(c, self.w)

@@ -64,21 +64,26 @@ class _SmoothPiece:
     RTOL = 1e-13
 
     def __init__(self, r, K, t_a, u_a, branch, t_win):
-        from scipy.integrate import solve_ivp
-
         self.r, self.K, self.t_a, self.u_a, self.branch = r, K, t_a, u_a, branch
         self.lam = K * branch.lipschitz
         self.s = math.nan
         scale = max(1.0, abs(u_a))
-        self.sol = solve_ivp(
-            lambda t, y: [K * (float(r(float(t))) - float(branch(float(y[0]))))],
-            (t_a, t_win), [u_a], method="DOP853", rtol=self.RTOL, atol=self.RTOL * scale, dense_output=True,
-        )
-        self.nfev = int(self.sol.nfev)
+        self.nfev = self._integrate(t_win, self.RTOL * scale)
         self.ng = 0
         self.err = 10 * self.RTOL * scale * max(1.0, K * (t_win - t_a))
         self.t_limit = t_win
         self._t_left = math.nextafter(t_win, -math.inf)
+
+    def _integrate(self, t_win: float, atol: float) -> int:
+        """Integrate over [t_a, t_win]; the number of right-hand sides evaluated."""
+        from scipy.integrate import solve_ivp
+
+        r, K, branch = self.r, self.K, self.branch
+        self.sol = solve_ivp(
+            lambda t, y: [K * (float(r(float(t))) - float(branch(float(y[0]))))],
+            (self.t_a, t_win), [self.u_a], method="DOP853", rtol=self.RTOL, atol=atol, dense_output=True,
+        )
+        return int(self.sol.nfev)
 
     def u(self, t: float) -> float:
         if t <= self.t_a:
@@ -102,6 +107,10 @@ class _SmoothPiece:
         if u is None:
             u = self.u(t)
         tr = self._t_left if t >= self.t_limit else t
+        return self._e(tr, u)
+
+    def _e(self, tr: float, u: float) -> float:
+        """e = r(tr) - phi(u)."""
         return float(self.r(tr)) - self.w_of_u(u)
 
 
@@ -118,28 +127,24 @@ class _CompiledSmoothPiece(_SmoothPiece):
     def __init__(self, r, K, t_a, u_a, branch, t_win, sig, plan, state):
         from . import smooth_kernel as sk
 
-        self.r, self.K, self.t_a, self.u_a, self.branch = r, K, t_a, u_a, branch
-        self.lam = K * branch.lipschitz
-        self.s = math.nan
-        scale = max(1.0, abs(u_a))
         self._sk = sk
         self._plan = (np.array(np.atleast_1d(np.asarray(state, dtype=float)), dtype=float), plan["scalar"],
                       plan["weights"], plan["c0"], plan["k"], plan["kinds"], plan["par"], plan["xs"], plan["ys"],
                       plan["sl"], plan["lo"], plan["hi"], plan["ls"], plan["rs"])
         self._sig = sig.arrays
+        super().__init__(r, K, t_a, u_a, branch, t_win)
+
+    def _integrate(self, t_win: float, atol: float) -> int:
+        sk = self._sk
         status, self.ts, self.yo, self.F, nfev = sk.integrate(
-            float(t_a), float(u_a), float(t_win), self.RTOL, self.RTOL * scale, self.MAX_STEPS, *sk.COEFFICIENTS,
-            float(K), *self._sig, *self._plan)
+            float(self.t_a), float(self.u_a), float(t_win), self.RTOL, atol, self.MAX_STEPS, *sk.COEFFICIENTS,
+            float(self.K), *self._sig, *self._plan)
         if status != sk.FINISHED or self.ts.size < 2:
             why = "a step below the float spacing" if status == sk.TOO_SMALL_STEP else f"{self.MAX_STEPS} steps"
             raise ParameterError("t_end", f"a horizon the smooth-branch integrator (DOP853) covers: it needed {why} "
-                                 f"on [{t_a:.6g}, {t_win:.6g}]", t_win)
-        self.nfev = int(nfev)
-        self.ng = 0
-        self.err = 10 * self.RTOL * scale * max(1.0, K * (t_win - t_a))
-        self.t_limit = t_win
-        self._t_left = math.nextafter(t_win, -math.inf)
+                                 f"on [{self.t_a:.6g}, {t_win:.6g}]", t_win)
         self._t_last = float(self.ts[-1])
+        return int(nfev)
 
     def u(self, t: float) -> float:
         if t <= self.t_a:
@@ -157,11 +162,7 @@ class _CompiledSmoothPiece(_SmoothPiece):
     def w_many(self, u: np.ndarray) -> np.ndarray:
         return self._sk.branch_many(np.ascontiguousarray(u, dtype=float), *self._plan)
 
-    def g(self, t: float, u: float | None = None) -> float:
-        self.ng += 1
-        if u is None:
-            u = self.u(t)
-        tr = self._t_left if t >= self.t_limit else t
+    def _e(self, tr: float, u: float) -> float:
         return float(self._sk.gap(float(tr), float(u), *self._sig, *self._plan))
 
 
